@@ -1,0 +1,1 @@
+"""Mechanisms shared by every system: spec helpers, the loop, recording, rendering, checks."""

@@ -1,0 +1,145 @@
+"""The physics loop: control at ``ctrl_dt``, physics substeps, recording, divergence guard."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time as _time
+
+import mujoco
+import numpy as np
+from tqdm import tqdm
+
+from biosim.config import SimConfig
+from biosim.core.controller import Controller, HasTelemetry
+from biosim.core.record import Recorder
+from biosim.errors import SimulationDiverged
+
+_WARNING_NAMES = {
+    int(getattr(mujoco.mjtWarning, n)): n
+    for n in dir(mujoco.mjtWarning)
+    if n.startswith("mjWARN_")
+}
+
+
+@dataclasses.dataclass
+class LoopOutcome:
+    """How the loop ended.
+
+    Attributes:
+        diverged: the divergence, or ``None`` when the run completed.
+        n_control_steps: control periods completed.
+        wall_time_s: wall-clock time spent in the loop.
+    """
+
+    diverged: SimulationDiverged | None
+    n_control_steps: int
+    wall_time_s: float
+
+
+def apply_sim_options(spec: mujoco.MjSpec, sim: SimConfig) -> None:
+    """Write the config's timestep and integrator into a spec before compiling."""
+    spec.option.timestep = sim.timestep_s
+    spec.option.integrator = {
+        "Euler": mujoco.mjtIntegrator.mjINT_EULER,
+        "RK4": mujoco.mjtIntegrator.mjINT_RK4,
+        "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+    }[sim.integrator]
+
+
+def describe_warnings(model: mujoco.MjModel, data: mujoco.MjData) -> str:
+    """Name the MuJoCo warnings raised so far, with the joint they point at where known."""
+    out = []
+    for idx, stat in enumerate(data.warning):
+        if stat.number == 0:
+            continue
+        text = f"MuJoCo {_WARNING_NAMES.get(idx, idx)} x{stat.number}"
+        badness = (
+            mujoco.mjtWarning.mjWARN_BADQACC,
+            mujoco.mjtWarning.mjWARN_BADQVEL,
+            mujoco.mjtWarning.mjWARN_BADQPOS,
+        )
+        if idx in {int(w) for w in badness} and 0 <= stat.lastinfo < model.nv:
+            jnt = model.dof_jntid[stat.lastinfo]
+            text += f" at dof {stat.lastinfo} (joint '{model.joint(jnt).name}')"
+        out.append(text)
+    return "; ".join(out)
+
+
+def simulate(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    controller: Controller,
+    sim: SimConfig,
+    recorder: Recorder,
+    progress: bool = False,
+) -> LoopOutcome:
+    """Run ``sim.n_control_steps`` control periods from the current state of ``data``.
+
+    Each period: the controller sets ``ctrl`` from the current state, the state and ctrl are
+    recorded, then ``mj_step`` runs ``sim.n_substeps`` physics steps. A final sample records the
+    end state. The loop stops early, keeping what was recorded, on a MuJoCo warning or a
+    non-finite state/control; MuJoCo resets ``data`` on bad accelerations, so the last
+    recorded sample is the last finite state.
+
+    Args:
+        model, data: compiled model and its data, initial state set and ``mj_forward`` done.
+        controller: already ``reset``.
+        sim: rates; ``model.opt.timestep`` must equal ``sim.timestep_s``.
+        recorder: sized for ``sim.n_control_steps + 1`` samples.
+        progress: show a tqdm bar on stderr.
+
+    Returns:
+        LoopOutcome; ``diverged`` holds a :class:`SimulationDiverged` (not raised) so the
+        caller can still write the run directory.
+    """
+    n_sub = sim.n_substeps
+    n_ctrl = sim.n_control_steps
+    telemetry = controller.telemetry if isinstance(controller, HasTelemetry) else None
+    warnings = data.warning  # the struct list; .number re-reads the live counters
+    ctrl_view = data.ctrl
+    chunk = max(1, n_ctrl // 200)
+    bar = tqdm(
+        total=n_ctrl,
+        disable=not progress,
+        unit="step",
+        file=sys.stderr,
+        mininterval=0.5,
+        leave=False,
+    )
+    diverged = None
+    t0 = _time.perf_counter()
+    i = 0
+    try:
+        for i in range(n_ctrl):  # noqa: B007 - i is read after the loop
+            ctrl = controller(model, data)
+            if model.nu:
+                ctrl_view[:] = ctrl
+                if not np.isfinite(ctrl_view).all():
+                    diverged = _diverged(recorder, data, "controller returned non-finite ctrl")
+                    break
+            recorder.sample(data, telemetry)
+            mujoco.mj_step(model, data, n_sub)
+            if warnings.number.any():
+                diverged = _diverged(recorder, data, describe_warnings(model, data))
+                break
+            if not np.isfinite(data.qpos).all() or not np.isfinite(data.qvel).all():
+                diverged = _diverged(recorder, data, "non-finite qpos/qvel")
+                break
+            if (i + 1) % chunk == 0:
+                bar.update(chunk)
+        else:
+            i = n_ctrl
+            recorder.sample(data, telemetry, final=True)
+    finally:
+        bar.close()
+    return LoopOutcome(diverged, i, _time.perf_counter() - t0)
+
+
+def _diverged(recorder: Recorder, data: mujoco.MjData, what: str) -> SimulationDiverged:
+    last = recorder.last_state()
+    if last is None:
+        return SimulationDiverged(float(data.time), what, {})
+    t, qpos, qvel = last
+    return SimulationDiverged(t, what, {"qpos": qpos, "qvel": qvel})

@@ -1,0 +1,261 @@
+"""Recording and the run directory.
+
+In the loop, :class:`Recorder` copies the raw state into preallocated arrays (time, qpos,
+qvel, act, ctrl, qfrc_applied, controller telemetry). After the loop, :func:`derive` replays
+every recorded state through ``mj_forward`` to compute actuator forces and the system's named
+signals, so the hot loop stays lean and every derived number matches its recorded state
+exactly. :func:`write_run_dir` writes everything into a temporary sibling folder and renames it
+into place, so an interrupted run never looks complete.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import json
+import os
+import shutil
+import zipfile
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+RAW_FIELDS = ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied")
+
+
+class Recorder:
+    """Fixed-size buffers for ``n_samples`` states of ``model``."""
+
+    def __init__(self, model: mujoco.MjModel, n_samples: int) -> None:
+        self.capacity = n_samples
+        self.n = 0
+        self.time = np.zeros(n_samples)
+        self.qpos = np.zeros((n_samples, model.nq))
+        self.qvel = np.zeros((n_samples, model.nv))
+        self.act = np.zeros((n_samples, model.na))
+        self.ctrl = np.zeros((n_samples, model.nu))
+        self.qfrc_applied = np.zeros((n_samples, model.nv))
+        self.telemetry: dict[str, np.ndarray] = {}
+        self._last_telemetry: Mapping[str, Any] | None = None
+
+    def sample(
+        self,
+        data: mujoco.MjData,
+        telemetry: Callable[[], Mapping[str, Any]] | None = None,
+        final: bool = False,
+    ) -> None:
+        """Copy the current state (and controller telemetry) into the next row."""
+        i = self.n
+        if i >= self.capacity:
+            raise IndexError("recorder is full")
+        self.time[i] = data.time
+        self.qpos[i] = data.qpos
+        self.qvel[i] = data.qvel
+        self.act[i] = data.act
+        self.ctrl[i] = data.ctrl
+        self.qfrc_applied[i] = data.qfrc_applied
+        if telemetry is not None:
+            # The final sample reuses the last telemetry: calling the controller's state
+            # again without a control step would be a different quantity.
+            values = self._last_telemetry if final and self._last_telemetry else telemetry()
+            self._last_telemetry = values
+            for k, v in values.items():
+                buf = self.telemetry.get(k)
+                if buf is None:
+                    buf = self.telemetry[k] = np.zeros((self.capacity, *np.shape(v)))
+                buf[i] = v
+        self.n = i + 1
+
+    def last_state(self) -> tuple[float, np.ndarray, np.ndarray] | None:
+        if self.n == 0:
+            return None
+        j = self.n - 1
+        return float(self.time[j]), self.qpos[j].copy(), self.qvel[j].copy()
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The recorded rows as arrays (copies), telemetry keys prefixed ``telemetry/``."""
+        out = {f: getattr(self, f)[: self.n].copy() for f in RAW_FIELDS}
+        for k, v in self.telemetry.items():
+            out[f"telemetry/{k}"] = v[: self.n].copy()
+        return out
+
+
+def replay(
+    model: mujoco.MjModel, arrays: Mapping[str, np.ndarray], index: int, data: mujoco.MjData
+) -> None:
+    """Put recorded sample ``index`` into ``data`` and run ``mj_forward``."""
+    data.time = arrays["time"][index]
+    data.qpos[:] = arrays["qpos"][index]
+    data.qvel[:] = arrays["qvel"][index]
+    if model.na:
+        data.act[:] = arrays["act"][index]
+    if model.nu:
+        data.ctrl[:] = arrays["ctrl"][index]
+    data.qfrc_applied[:] = arrays["qfrc_applied"][index]
+    mujoco.mj_forward(model, data)
+
+
+def derive(
+    model: mujoco.MjModel,
+    arrays: Mapping[str, np.ndarray],
+    signals: Mapping[str, Callable[[mujoco.MjModel, mujoco.MjData], Any]],
+) -> dict[str, np.ndarray]:
+    """Actuator forces and named signals for every recorded sample.
+
+    Returns:
+        ``{"actuator_force": (n, nu), "signals/<name>": (n, ...)}``.
+    """
+    n = len(arrays["time"])
+    data = mujoco.MjData(model)
+    out: dict[str, np.ndarray] = {"actuator_force": np.zeros((n, model.nu))}
+    bufs: dict[str, np.ndarray] = {}
+    for i in range(n):
+        replay(model, arrays, i, data)
+        out["actuator_force"][i] = data.actuator_force
+        for name, fn in signals.items():
+            v = np.asarray(fn(model, data), dtype=float)
+            if name not in bufs:
+                bufs[name] = np.zeros((n, *v.shape))
+            bufs[name][i] = v
+    out.update({f"signals/{k}": v for k, v in bufs.items()})
+    return out
+
+
+@dataclasses.dataclass
+class RunData:
+    """What a finished (or diverged) run hands to metrics, checks, plots and the writer."""
+
+    config: Any
+    params: Any
+    model: mujoco.MjModel
+    arrays: dict[str, np.ndarray]
+    status: str = "ok"
+    diverged: str | None = None
+
+    def signal(self, name: str) -> np.ndarray:
+        """A named signal, telemetry entry or raw field."""
+        for key in (f"signals/{name}", f"telemetry/{name}", name):
+            if key in self.arrays:
+                return self.arrays[key]
+        raise KeyError(name)
+
+    @property
+    def time(self) -> np.ndarray:
+        return self.arrays["time"]
+
+    def qpos_of(self, joint: str) -> np.ndarray:
+        """qpos column(s) of a named joint."""
+        j = self.model.joint(joint)
+        adr, width = int(j.qposadr[0]), _QPOS_WIDTH[int(j.type[0])]
+        col = self.arrays["qpos"][:, adr : adr + width]
+        return col[:, 0] if width == 1 else col
+
+    def qvel_of(self, joint: str) -> np.ndarray:
+        j = self.model.joint(joint)
+        adr, width = int(j.dofadr[0]), _DOF_WIDTH[int(j.type[0])]
+        col = self.arrays["qvel"][:, adr : adr + width]
+        return col[:, 0] if width == 1 else col
+
+
+_QPOS_WIDTH = {0: 7, 1: 4, 2: 1, 3: 1}  # free, ball, slide, hinge
+_DOF_WIDTH = {0: 6, 1: 3, 2: 1, 3: 1}
+
+
+def column_names(model: mujoco.MjModel, arrays: Mapping[str, np.ndarray]) -> list[str]:
+    """CSV column names: ``qpos/<joint>[_x]``, ``ctrl/<actuator>``, ``signals/<name>[_i]``."""
+    suffix_q = {0: ["x", "y", "z", "qw", "qx", "qy", "qz"], 1: ["qw", "qx", "qy", "qz"]}
+    suffix_v = {0: ["vx", "vy", "vz", "wx", "wy", "wz"], 1: ["wx", "wy", "wz"]}
+    qpos_names, qvel_names = [], []
+    for j in range(model.njnt):
+        name = model.joint(j).name or f"joint{j}"
+        t = int(model.jnt_type[j])
+        qpos_names += [f"{name}_{s}" for s in suffix_q[t]] if t in suffix_q else [name]
+        qvel_names += [f"{name}_{s}" for s in suffix_v[t]] if t in suffix_v else [name]
+    act_names = [model.actuator(a).name or f"actuator{a}" for a in range(model.nu)]
+    names = []
+    for key, arr in arrays.items():
+        if key == "time":
+            names.append("time")
+        elif key == "qpos":
+            names += [f"qpos/{n}" for n in qpos_names]
+        elif key in ("qvel", "qfrc_applied"):
+            names += [f"{key}/{n}" for n in qvel_names]
+        elif key in ("ctrl", "actuator_force"):
+            names += [f"{key}/{n}" for n in act_names]
+        elif key == "act":
+            names += [f"act/{i}" for i in range(arr.shape[1])]
+        else:
+            width = int(np.prod(arr.shape[1:])) if arr.ndim > 1 else 1
+            names += [key] if width == 1 and arr.ndim == 1 else [f"{key}_{i}" for i in range(width)]
+    return names
+
+
+def write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    """``np.savez``-compatible file with fixed zip timestamps, so equal data give equal bytes."""
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_STORED) as zf:
+        for key in sorted(arrays):
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.ascontiguousarray(arrays[key]), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, buf.getvalue())
+
+
+def write_csv(path: Path, model: mujoco.MjModel, arrays: Mapping[str, np.ndarray]) -> None:
+    """All arrays side by side, one row per sample."""
+    n = len(arrays["time"])
+    cols = [np.asarray(a, dtype=float).reshape(n, -1) for a in arrays.values()]
+    table = np.hstack([c for c in cols if c.shape[1] > 0])
+    names = column_names(model, arrays)
+    np.savetxt(path, table, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+
+
+def to_json(obj: Any) -> Any:
+    """Make numpy scalars/arrays and non-finite floats JSON-safe."""
+    if isinstance(obj, Mapping):
+        return {str(k): to_json(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [to_json(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_json(obj.tolist())
+    if isinstance(obj, np.generic):
+        return to_json(obj.item())
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def write_json(path: Path, obj: Any) -> None:
+    path.write_text(json.dumps(to_json(obj), indent=2, sort_keys=False) + "\n")
+
+
+class RunDirectory:
+    """A run directory that appears at its final path only once complete.
+
+    Usage::
+
+        with RunDirectory(final) as tmp:
+            (tmp / "metrics.json").write_text(...)
+        # renamed to `final` on success; deleted on any exception
+    """
+
+    def __init__(self, final: Path) -> None:
+        self.final = Path(final)
+        self.tmp = self.final.parent / f".{self.final.name}.partial-{os.getpid()}"
+
+    def __enter__(self) -> Path:
+        self.final.parent.mkdir(parents=True, exist_ok=True)
+        if self.tmp.exists():
+            shutil.rmtree(self.tmp)
+        self.tmp.mkdir()
+        return self.tmp
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        if exc_type is not None:
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            return
+        # os.replace onto a missing path is atomic on POSIX; the runner refuses existing ones.
+        os.replace(self.tmp, self.final)

@@ -1,0 +1,95 @@
+"""Video: replay recorded states through ``mujoco.Renderer`` and write an mp4 with mediapy.
+
+Rendering happens after the run, from the recording, so it never perturbs or slows the
+physics, and any camera can be re-rendered later from ``timeseries.npz``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from biosim.config import CameraConfig
+from biosim.core.record import replay
+from biosim.errors import ConfigError
+
+
+def frame_indices(time: np.ndarray, fps: int) -> np.ndarray:
+    """Indices of the recorded samples nearest to each frame time ``k / fps``."""
+    if len(time) == 0:
+        return np.zeros(0, dtype=int)
+    t_frames = np.arange(time[0], time[-1] + 1e-12, 1.0 / fps)
+    idx = np.searchsorted(time, t_frames)
+    idx = np.clip(idx, 0, len(time) - 1)
+    prev = np.clip(idx - 1, 0, len(time) - 1)
+    take_prev = np.abs(time[prev] - t_frames) <= np.abs(time[idx] - t_frames)
+    return np.where(take_prev, prev, idx)
+
+
+def make_camera(model: mujoco.MjModel, cam: CameraConfig) -> mujoco.MjvCamera | int:
+    """An ``MjvCamera`` for ``track``/``fixed`` modes, or a model camera id for ``named``."""
+    if cam.mode == "named":
+        cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, cam.name)
+        if cid < 0:
+            names = [model.camera(i).name for i in range(model.ncam)]
+            raise ConfigError("output.camera.name", cam.name, "one of " + ", ".join(names))
+        return cid
+    c = mujoco.MjvCamera()
+    c.distance = cam.distance
+    c.azimuth = cam.azimuth_deg
+    c.elevation = cam.elevation_deg
+    if cam.mode == "track":
+        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, cam.body) if cam.body else 1
+        if bid < 0:
+            raise ConfigError("output.camera.body", cam.body, "the name of a body of the model")
+        c.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        c.trackbodyid = bid
+    else:
+        c.type = mujoco.mjtCamera.mjCAMERA_FREE
+        c.lookat[:] = cam.lookat
+    return c
+
+
+def render_frames(
+    model: mujoco.MjModel,
+    arrays: Mapping[str, np.ndarray],
+    cam: CameraConfig,
+    width: int,
+    height: int,
+    fps: int,
+    scene_option: mujoco.MjvOption | None = None,
+) -> Iterator[np.ndarray]:
+    """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``."""
+    # The offscreen buffer is a visual setting: enlarging it changes no physics.
+    model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
+    model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+    data = mujoco.MjData(model)
+    camera = make_camera(model, cam)
+    with mujoco.Renderer(model, height=height, width=width) as renderer:
+        for i in frame_indices(arrays["time"], fps):
+            replay(model, arrays, int(i), data)
+            renderer.update_scene(data, camera=camera, scene_option=scene_option)
+            yield renderer.render().copy()
+
+
+def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:
+    """Write frames with mediapy using imageio-ffmpeg's bundled binary. Returns frame count."""
+    import imageio_ffmpeg
+    import mediapy
+
+    mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
+    n = 0
+    first = next(frames, None)
+    if first is None:
+        return 0
+    h, w = first.shape[:2]
+    with mediapy.VideoWriter(path, shape=(h, w), fps=fps, codec="h264", crf=23) as writer:
+        writer.add_image(first)
+        n = 1
+        for frame in frames:
+            writer.add_image(frame)
+            n += 1
+    return n

@@ -1,0 +1,124 @@
+"""The one registry of paper systems.
+
+``SYSTEMS`` maps a system name to its :class:`SystemEntry`. Entries are imported on first
+access, so importing :mod:`biosim` builds nothing and has no side effects.
+
+To add a system: create ``biosim/systems/<name>/system.py`` defining ``SYSTEM = SystemEntry(...)``
+and add one line to ``_ENTRIES`` below. The suite-wide tests then cover it automatically.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from collections.abc import Callable, Iterator, Mapping
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import mujoco
+    import numpy as np
+
+    from biosim.config import CameraConfig, ExperimentConfig, SimConfig
+    from biosim.core.checks import PaperCheck
+    from biosim.core.controller import Controller
+    from biosim.core.record import RunData
+
+SignalFn = Callable[["mujoco.MjModel", "mujoco.MjData"], "np.ndarray | float"]
+
+
+@dataclasses.dataclass(frozen=True)
+class ControllerEntry:
+    """A controller a config can name.
+
+    Attributes:
+        config_cls: params dataclass of its gains (``controller:`` section minus ``name``).
+        make: ``make(config, params, variant, model) -> Controller``.
+        summary: one line for ``biosim list``.
+    """
+
+    config_cls: type
+    make: Callable[[Any, Any, str, mujoco.MjModel], Controller]
+    summary: str = ""
+
+
+def _no_signals(model: mujoco.MjModel, params: Any) -> dict[str, SignalFn]:
+    return {}
+
+
+def _no_metrics(run: RunData) -> dict[str, Any]:
+    return {}
+
+
+def _no_check(cfg: ExperimentConfig) -> None:
+    return None
+
+
+@dataclasses.dataclass(frozen=True)
+class SystemEntry:
+    """Everything the runner needs to know about one paper system.
+
+    Attributes:
+        name: registry key (``link``, ``centipede`` ...).
+        summary: one line, with the paper file it implements.
+        params_cls: frozen dataclass of model parameters (defaults cite the paper).
+        initial_cls: frozen dataclass of the initial state.
+        variants: variant names; the first is the default.
+        build: ``build(params, variant) -> mujoco.MjSpec`` (uncompiled, options unset).
+        initialize: ``initialize(model, data, params, initial, variant, rng)`` writes qpos/qvel.
+        controllers: controllers a config can name.
+        default_controller: the one used when the config names none.
+        sim_defaults: the system's default rates and integrator.
+        camera: default video camera.
+        signals: ``signals(model, params) -> {name: fn(model, data)}``; evaluated after the
+            run on every recorded state (replayed through ``mj_forward``).
+        metrics: ``metrics(run) -> dict`` of scalar results for ``metrics.json``.
+        paper_checks: the paper's checkable claims.
+        plots: optional ``plots(run, out_dir)`` writing PNG files.
+        check_config: optional cross-field validation raising ``ConfigError``.
+        extras: optional ``extras(run, out_dir)`` writing extra data files.
+    """
+
+    name: str
+    summary: str
+    params_cls: type
+    initial_cls: type
+    variants: tuple[str, ...]
+    build: Callable[[Any, str], mujoco.MjSpec]
+    initialize: Callable[..., None]
+    controllers: Mapping[str, ControllerEntry]
+    default_controller: str
+    sim_defaults: SimConfig
+    camera: CameraConfig
+    signals: Callable[[mujoco.MjModel, Any], Mapping[str, SignalFn]] = _no_signals
+    metrics: Callable[[RunData], Mapping[str, Any]] = _no_metrics
+    paper_checks: tuple[PaperCheck, ...] = ()
+    plots: Callable[[RunData, Any], None] | None = None
+    check_config: Callable[[ExperimentConfig], None] = _no_check
+    extras: Callable[[RunData, Any], None] | None = None
+
+
+# name -> "module:attribute"; import happens on first lookup.
+_ENTRIES: dict[str, str] = {
+    "link": "biosim.systems.link.system:SYSTEM",
+}
+
+
+class _Registry(Mapping[str, SystemEntry]):
+    def __init__(self, entries: Mapping[str, str]) -> None:
+        self._paths = dict(entries)
+        self._loaded: dict[str, SystemEntry] = {}
+
+    def __getitem__(self, name: str) -> SystemEntry:
+        if name not in self._loaded:
+            module, attr = self._paths[name].split(":")
+            self._loaded[name] = getattr(importlib.import_module(module), attr)
+        return self._loaded[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._paths)
+
+    def __len__(self) -> int:
+        return len(self._paths)
+
+
+SYSTEMS: Mapping[str, SystemEntry] = _Registry(_ENTRIES)

@@ -1,0 +1,1 @@
+"""One subpackage per paper system: params, builder, controllers, checks and tests side by side."""

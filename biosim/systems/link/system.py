@@ -1,0 +1,250 @@
+"""Registry entry of the variable-length link: signals, metrics, paper checks, plots."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from biosim.config import CameraConfig, SimConfig
+from biosim.core.checks import PaperCheck
+from biosim.core.plots import time_series_png
+from biosim.core.record import RunData
+from biosim.registry import ControllerEntry, SystemEntry
+from biosim.systems.link import kinematics, names
+from biosim.systems.link.builder import VARIANTS, build
+from biosim.systems.link.controllers import make_pd, make_zero
+from biosim.systems.link.params import HingePDConfig, LinkInitialState, LinkParams, NoGains
+
+# Relative energy drift allowed for the undamped, unforced link (RK4, dt = 1e-4 s). The
+# soft length coupling is the only non-conservative element; measured drift is ~2e-9.
+ENERGY_DRIFT_TOL = 1e-6
+
+
+def initialize(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    params: LinkParams,
+    initial: LinkInitialState,
+    variant: str,
+    rng: np.random.Generator,
+) -> None:
+    h = model.joint(names.HINGE)
+    data.qpos[h.qposadr[0]] = math.radians(initial.hinge_angle_deg)
+    data.qvel[h.dofadr[0]] = math.radians(initial.hinge_rate_deg_per_s)
+    if variant == "deformable":
+        s, c = model.joint(names.SLIDE), model.joint(names.COM_SLIDE)
+        n = params.com_ratio
+        data.qpos[s.qposadr[0]] = initial.length_change_m
+        data.qpos[c.qposadr[0]] = n * initial.length_change_m
+        data.qvel[s.dofadr[0]] = initial.length_rate_m_per_s
+        data.qvel[c.dofadr[0]] = n * initial.length_rate_m_per_s
+
+
+def signals(model: mujoco.MjModel, params: LinkParams) -> dict[str, Any]:
+    l0 = params.rest_length_m
+    deformable = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.SLIDE) >= 0
+    hq = int(model.joint(names.HINGE).qposadr[0])
+    sq = int(model.joint(names.SLIDE).qposadr[0]) if deformable else None
+    sv = int(model.joint(names.SLIDE).dofadr[0]) if deformable else None
+    tip = model.site(names.TIP).id
+    pivot = model.site(names.PIVOT).id
+    com_body = model.body(names.LINK_COM if deformable else names.LINK).id
+
+    def com_ratio(m: mujoco.MjModel, d: mujoco.MjData) -> float:
+        a = d.site_xpos[pivot]
+        return float(np.linalg.norm(d.xipos[com_body] - a) / np.linalg.norm(d.site_xpos[tip] - a))
+
+    return {
+        "link_length_m": lambda m, d: l0 + (d.qpos[sq] if sq is not None else 0.0),
+        "length_rate_m_per_s": lambda m, d: d.qvel[sv] if sv is not None else 0.0,
+        "paper_phi_rad": lambda m, d: d.qpos[hq] - math.pi / 2,
+        "tip_pos_m": lambda m, d: d.site_xpos[tip].copy(),
+        "com_ratio": com_ratio,
+        "potential_energy_j": lambda m, d: d.energy[0],
+        "kinetic_energy_j": lambda m, d: d.energy[1],
+    }
+
+
+def _hinge(run: RunData) -> np.ndarray:
+    return run.qpos_of(names.HINGE)
+
+
+def energy_drift(run: RunData) -> float:
+    """(max E - min E) / max kinetic energy over the run: drift relative to the swing energy."""
+    e = run.signal("potential_energy_j") + run.signal("kinetic_energy_j")
+    return float((e.max() - e.min()) / max(run.signal("kinetic_energy_j").max(), 1e-300))
+
+
+def metrics(run: RunData) -> dict[str, float]:
+    theta = _hinge(run)
+    length = run.signal("link_length_m")
+    l0 = run.params.rest_length_m
+    tail = run.time >= 0.9 * run.time[-1]
+    return {
+        "period_s": kinematics.oscillation_period(run.time, theta),
+        "amplitude_deg": float(np.degrees(np.abs(theta).max())),
+        "length_change_min_m": float((length - l0).min()),
+        "length_change_max_m": float((length - l0).max()),
+        "length_change_final_m": float((length[tail] - l0).mean()),
+        "peak_length_rate_m_per_s": float(np.abs(run.signal("length_rate_m_per_s")).max()),
+        "com_ratio_max_error": float(np.abs(run.signal("com_ratio") - run.params.com_ratio).max()),
+        "energy_drift_relative": energy_drift(run),
+    }
+
+
+def _unforced(cfg: Any) -> bool:
+    return cfg.controller_name == "zero"
+
+
+def _conservative(cfg: Any) -> bool:
+    p = cfg.params
+    deformable_damped = cfg.variant == "deformable" and p.damping_ratio > 0
+    return _unforced(cfg) and not deformable_damped and p.hinge_damping_n_m_s_per_rad == 0
+
+
+def _amplitude(cfg: Any) -> float:
+    return abs(math.radians(cfg.initial.hinge_angle_deg))
+
+
+def _released_from_rest(cfg: Any) -> bool:
+    return cfg.initial.hinge_rate_deg_per_s == 0 and cfg.initial.length_rate_m_per_s == 0
+
+
+def _is_uniform_rod(p: LinkParams) -> bool:
+    return abs(p.com_ratio - 0.5) < 1e-12 and math.isclose(
+        p.inertia_com_kg_m2, p.mass_kg * p.rest_length_m**2 / 12, rel_tol=1e-9
+    )
+
+
+def _final_length_change(run: RunData) -> float:
+    return metrics(run)["length_change_final_m"]
+
+
+PAPER_CHECKS = (
+    PaperCheck(
+        name="rigid_period",
+        source="001 Eqs. 19-21 (compound pendulum, exact amplitude)",
+        description="period of the rigid link vs 4 sqrt(J/(m g n l0)) K(sin^2(a/2))",
+        unit="s",
+        tolerance=0.005,
+        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        expected=lambda run: kinematics.compound_pendulum_period(
+            run.params, _amplitude(run.config)
+        ),
+        applies=lambda cfg: cfg.variant == "rigid"
+        and _conservative(cfg)
+        and _released_from_rest(cfg)
+        and 0 < _amplitude(cfg) < math.radians(170),
+    ),
+    PaperCheck(
+        name="uniform_rod_omega",
+        source="001 Eq. 21 (omega = sqrt(3g/2l))",
+        description="small-swing period of a rigid uniform rod vs 2 pi / omega",
+        unit="s",
+        tolerance=0.005,
+        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        expected=lambda run: 2 * math.pi
+        / kinematics.uniform_rod_omega(run.params.rest_length_m, run.params.gravity_m_per_s2),
+        applies=lambda cfg: cfg.variant == "rigid"
+        and _conservative(cfg)
+        and _is_uniform_rod(cfg.params)
+        and 0 < _amplitude(cfg) <= math.radians(5),
+    ),
+    PaperCheck(
+        name="deformable_period_vs_rigid",
+        source="001 Sec. II.B (variable length vs Eq. 21 rigid)",
+        description="period of the deformable link vs the rigid link's exact period",
+        unit="s",
+        tolerance=0.01,
+        kind="report",
+        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        expected=lambda run: kinematics.compound_pendulum_period(
+            run.params, _amplitude(run.config)
+        ),
+        applies=lambda cfg: cfg.variant == "deformable" and _unforced(cfg) and _amplitude(cfg) > 0,
+    ),
+    PaperCheck(
+        name="static_extension",
+        source="001 Eq. 18 at rest (k (l - l0) = m g n)",
+        description="settled length change hanging under gravity vs n m g / k",
+        unit="m",
+        tolerance=0.001,
+        measure=_final_length_change,
+        expected=lambda run: kinematics.static_length_change(run.params),
+        applies=lambda cfg: cfg.variant == "deformable"
+        and _unforced(cfg)
+        and _amplitude(cfg) == 0
+        and _released_from_rest(cfg)
+        and cfg.params.damping_ratio > 0,
+    ),
+    PaperCheck(
+        name="energy_conservation",
+        source="001 Eqs. 16-18 (no damping, M = 0: T + Pi + k dl^2/2 constant)",
+        description="(max E - min E) / max kinetic energy over the run",
+        unit="-",
+        paper_value=0.0,
+        tolerance=ENERGY_DRIFT_TOL,
+        tolerance_kind="abs",
+        comparison="at_most",
+        measure=energy_drift,
+        applies=_conservative,
+    ),
+    PaperCheck(
+        name="com_ratio_constant",
+        source="001 Eq. 14 (COM at n l, n constant)",
+        description="largest |COM distance / length - n| over the run, relative to n",
+        unit="-",
+        paper_value=0.0,
+        tolerance=1e-3,
+        tolerance_kind="abs",
+        comparison="at_most",
+        measure=lambda run: metrics(run)["com_ratio_max_error"] / run.params.com_ratio,
+        applies=lambda cfg: cfg.variant == "deformable",
+    ),
+)
+
+
+def plots(run: RunData, out_dir: Path) -> None:
+    t = run.time
+    l0 = run.params.rest_length_m
+    panels = [
+        ("hinge angle (deg)", {"theta": np.degrees(_hinge(run))}),
+        ("l - l0 (mm)", {"dl": 1e3 * (run.signal("link_length_m") - l0)}),
+        (
+            "energy (J)",
+            {
+                "kinetic": run.signal("kinetic_energy_j"),
+                "potential": run.signal("potential_energy_j"),
+                "total": run.signal("kinetic_energy_j") + run.signal("potential_energy_j"),
+            },
+        ),
+    ]
+    time_series_png(out_dir / "link_swing.png", t, panels, title=f"link ({run.config.variant})")
+
+
+SYSTEM = SystemEntry(
+    name="link",
+    summary="variable-length link on a fixed pivot (001_887539c6ddafb82a.txt, Sec. II.B)",
+    params_cls=LinkParams,
+    initial_cls=LinkInitialState,
+    variants=VARIANTS,
+    build=build,
+    initialize=initialize,
+    controllers={
+        "zero": ControllerEntry(NoGains, make_zero, "M = 0: the free swing of the paper"),
+        "hinge_pd": ControllerEntry(HingePDConfig, make_pd, "PD servo of M to a sinusoid"),
+    },
+    default_controller="zero",
+    sim_defaults=SimConfig(duration_s=5.0, timestep_s=1e-4, ctrl_dt_s=1e-3, integrator="RK4"),
+    camera=CameraConfig(
+        mode="fixed", distance=1.9, azimuth_deg=90.0, elevation_deg=-8.0, lookat=(0.0, 0.0, 0.7)
+    ),
+    signals=signals,
+    metrics=metrics,
+    paper_checks=PAPER_CHECKS,
+    plots=plots,
+)
