@@ -94,7 +94,6 @@ def _run(args: argparse.Namespace) -> int:
 def _build(args: argparse.Namespace) -> int:
     from biosim.errors import ConfigError
     from biosim.models import model_files
-
     from biosim.registry import SYSTEMS
 
     names = list(SYSTEMS) if args.all or not args.systems else args.systems

@@ -236,7 +236,9 @@ def _to_config_error(
         owner = cls
         for part in loc[:-1]:
             owner = _field_type(owner, part) or owner
-        names = [f.name for f in dataclasses.fields(owner)] if dataclasses.is_dataclass(owner) else []
+        names = (
+            [f.name for f in dataclasses.fields(owner)] if dataclasses.is_dataclass(owner) else []
+        )
         return ConfigError(path, err["input"], "no such key; known keys: " + ", ".join(names))
     if err["type"] == "value_error":
         # __post_init__ messages name their own fields: report the first one they mention.
@@ -251,7 +253,10 @@ def _to_config_error(
     if err["type"] == "missing":
         return ConfigError(path, None, "a value (this key is required)")
     value = err["input"]
-    return ConfigError(path, value, msg[0].lower() + msg[1:])
+    expected = msg.removeprefix("Input should be ")
+    if expected.startswith(("greater", "less")):
+        expected = "a value " + expected
+    return ConfigError(path, value, expected[0].lower() + expected[1:])
 
 
 def _field_type(cls: type, name: str) -> type | None:

@@ -24,7 +24,15 @@ from biosim.config import ExperimentConfig
 from biosim.core.checks import evaluate_checks
 from biosim.core.controller import Controller
 from biosim.core.loop import apply_sim_options, simulate
-from biosim.core.record import Recorder, RunData, RunDirectory, derive, write_csv, write_json, write_npz
+from biosim.core.record import (
+    Recorder,
+    RunData,
+    RunDirectory,
+    derive,
+    write_csv,
+    write_json,
+    write_npz,
+)
 from biosim.core.spec_utils import compile_spec
 from biosim.errors import ConfigError, SimulationDiverged
 from biosim.registry import SYSTEMS, SystemEntry
@@ -51,12 +59,18 @@ class RunResult:
         return self.metrics["paper_checks"]
 
 
-def build_model(cfg: ExperimentConfig) -> tuple[mujoco.MjSpec, mujoco.MjModel]:
-    """Build the spec of ``cfg``'s system/variant, write its sim options, compile it."""
+def build_model(cfg: ExperimentConfig) -> tuple[str, mujoco.MjModel]:
+    """Build ``cfg``'s system/variant with its sim options; return the MJCF and its model.
+
+    The model is compiled from the MJCF text, not from the spec: MuJoCo writes floats with 6
+    significant digits, so this is what makes ``model.xml`` the exact model that ran.
+    """
     entry = SYSTEMS[cfg.system]
     spec = entry.build(cfg.params, cfg.variant)
     apply_sim_options(spec, cfg.sim)
-    return spec, compile_spec(spec)
+    compile_spec(spec)  # compiler errors point at the builder's .info strings
+    xml = spec.to_xml()
+    return xml, mujoco.MjModel.from_xml_string(xml)
 
 
 def prepare(
@@ -116,7 +130,7 @@ def run_experiment(
     if write and final.exists():
         raise ConfigError("--out", str(final), "a run directory that does not exist yet")
     t_start = _time.perf_counter()
-    spec, model = build_model(cfg)
+    xml, model = build_model(cfg)
     data, controller, _ = prepare(cfg, model)
     recorder = Recorder(model, cfg.sim.n_control_steps + 1)
     outcome = simulate(model, data, controller, cfg.sim, recorder, progress=progress)
@@ -138,7 +152,7 @@ def run_experiment(
 
     with RunDirectory(final) as tmp:
         (tmp / "config.yaml").write_text(cfg.to_yaml())
-        (tmp / "model.xml").write_text(spec.to_xml())
+        (tmp / "model.xml").write_text(xml)
         write_npz(tmp / "timeseries.npz", arrays)
         write_csv(tmp / "timeseries.csv", model, arrays)
         write_json(tmp / "metrics.json", metrics)

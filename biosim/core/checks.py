@@ -103,7 +103,9 @@ def format_table(rows: Sequence[dict[str, Any]]) -> str:
     body = []
     for r in rows:
         tol = (
-            f"{100 * r['tolerance']:.3g}%" if r["tolerance_kind"] == "rel" else f"{r['tolerance']:.3g}"
+            f"{100 * r['tolerance']:.3g}%"
+            if r["tolerance_kind"] == "rel"
+            else f"{r['tolerance']:.3g}"
         )
         sym = {"within": "±", "at_least": "≥-", "at_most": "≤+"}[r["comparison"]]
         verdict = "pass" if r["passed"] else ("FAIL" if r["kind"] == "gate" else "off")
@@ -120,6 +122,9 @@ def format_table(rows: Sequence[dict[str, Any]]) -> str:
             )
         )
     widths = [max(len(str(x)) for x in col) for col in zip(head, *body, strict=False)]
-    lines = ["  ".join(str(x).ljust(w) for x, w in zip(row, widths, strict=False)) for row in (head, *body)]
+    lines = [
+        "  ".join(str(x).ljust(w) for x, w in zip(row, widths, strict=False))
+        for row in (head, *body)
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)

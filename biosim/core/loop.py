@@ -16,9 +16,7 @@ from biosim.core.record import Recorder
 from biosim.errors import SimulationDiverged
 
 _WARNING_NAMES = {
-    int(getattr(mujoco.mjtWarning, n)): n
-    for n in dir(mujoco.mjtWarning)
-    if n.startswith("mjWARN_")
+    int(getattr(mujoco.mjtWarning, n)): n for n in dir(mujoco.mjtWarning) if n.startswith("mjWARN_")
 }
 
 

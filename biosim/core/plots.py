@@ -20,7 +20,9 @@ def time_series_png(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False
+    )
     for ax, (ylabel, series) in zip(axes[:, 0], panels, strict=True):
         for label, y in series.items():
             ax.plot(time, y, label=label, lw=1.2)

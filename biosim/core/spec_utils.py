@@ -86,7 +86,9 @@ def set_inertia(
 ) -> None:
     """Give a body explicit mass, COM and principal inertia (no inference from geoms)."""
     if mass <= 0 or min(diag_inertia) <= 0:
-        raise BuildError(f"body '{body.name}': mass {mass} and inertia {list(diag_inertia)} must be > 0")
+        raise BuildError(
+            f"body '{body.name}': mass {mass} and inertia {list(diag_inertia)} must be > 0"
+        )
     body.mass = mass
     body.ipos = list(com)
     body.inertia = list(diag_inertia)

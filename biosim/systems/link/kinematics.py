@@ -23,7 +23,9 @@ def compound_pendulum_period(params: LinkParams, amplitude_rad: float = 0.0) -> 
         amplitude_rad: swing amplitude from the vertical.
     """
     p = params
-    omega0 = math.sqrt(p.mass_kg * p.gravity_m_per_s2 * p.com_ratio * p.rest_length_m / p.pole_inertia_kg_m2)
+    omega0 = math.sqrt(
+        p.mass_kg * p.gravity_m_per_s2 * p.com_ratio * p.rest_length_m / p.pole_inertia_kg_m2
+    )
     return 4.0 / omega0 * float(ellipk(math.sin(amplitude_rad / 2.0) ** 2))
 
 
@@ -39,7 +41,13 @@ def static_length_change(params: LinkParams, angle_from_vertical_rad: float = 0.
     n m g / k, not m g / k.
     """
     p = params
-    return p.mass_kg * p.gravity_m_per_s2 * p.com_ratio * math.cos(angle_from_vertical_rad) / p.stiffness_n_per_m
+    return (
+        p.mass_kg
+        * p.gravity_m_per_s2
+        * p.com_ratio
+        * math.cos(angle_from_vertical_rad)
+        / p.stiffness_n_per_m
+    )
 
 
 def oscillation_period(time: np.ndarray, angle: np.ndarray, centre: float = 0.0) -> float:

@@ -62,8 +62,11 @@ class LinkParams:
     @property
     def length_damping_n_s_per_m(self) -> float:
         """c on the length coordinate l: critical damping of m n^2 l'' + k l = 0 times zeta."""
-        return 2.0 * self.damping_ratio * self.com_ratio * math.sqrt(
-            self.stiffness_n_per_m * self.mass_kg
+        return (
+            2.0
+            * self.damping_ratio
+            * self.com_ratio
+            * math.sqrt(self.stiffness_n_per_m * self.mass_kg)
         )
 
     @property

@@ -135,10 +135,12 @@ PAPER_CHECKS = (
         expected=lambda run: kinematics.compound_pendulum_period(
             run.params, _amplitude(run.config)
         ),
-        applies=lambda cfg: cfg.variant == "rigid"
-        and _conservative(cfg)
-        and _released_from_rest(cfg)
-        and 0 < _amplitude(cfg) < math.radians(170),
+        applies=lambda cfg: (
+            cfg.variant == "rigid"
+            and _conservative(cfg)
+            and _released_from_rest(cfg)
+            and 0 < _amplitude(cfg) < math.radians(170)
+        ),
     ),
     PaperCheck(
         name="uniform_rod_omega",
@@ -147,12 +149,17 @@ PAPER_CHECKS = (
         unit="s",
         tolerance=0.005,
         measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
-        expected=lambda run: 2 * math.pi
-        / kinematics.uniform_rod_omega(run.params.rest_length_m, run.params.gravity_m_per_s2),
-        applies=lambda cfg: cfg.variant == "rigid"
-        and _conservative(cfg)
-        and _is_uniform_rod(cfg.params)
-        and 0 < _amplitude(cfg) <= math.radians(5),
+        expected=lambda run: (
+            2
+            * math.pi
+            / kinematics.uniform_rod_omega(run.params.rest_length_m, run.params.gravity_m_per_s2)
+        ),
+        applies=lambda cfg: (
+            cfg.variant == "rigid"
+            and _conservative(cfg)
+            and _is_uniform_rod(cfg.params)
+            and 0 < _amplitude(cfg) <= math.radians(5)
+        ),
     ),
     PaperCheck(
         name="deformable_period_vs_rigid",
@@ -175,11 +182,13 @@ PAPER_CHECKS = (
         tolerance=0.001,
         measure=_final_length_change,
         expected=lambda run: kinematics.static_length_change(run.params),
-        applies=lambda cfg: cfg.variant == "deformable"
-        and _unforced(cfg)
-        and _amplitude(cfg) == 0
-        and _released_from_rest(cfg)
-        and cfg.params.damping_ratio > 0,
+        applies=lambda cfg: (
+            cfg.variant == "deformable"
+            and _unforced(cfg)
+            and _amplitude(cfg) == 0
+            and _released_from_rest(cfg)
+            and cfg.params.damping_ratio > 0
+        ),
     ),
     PaperCheck(
         name="energy_conservation",

@@ -1,0 +1,127 @@
+#!/usr/bin/env python
+"""Speed of every scenario in configs/: bare mj_step vs the full biosim loop, in one process.
+
+For each config: the model is built as a run would build it; then
+* bare:  ``mj_step(model, data, nstep=N)`` from the initial state, N = the run's physics steps;
+* loop:  ``biosim.core.loop.simulate`` with the config's controller and recorder;
+and the table gives steps/s of both, their ratio (target >= 0.5) and the realtime factor of
+the full loop. Results also go to ``bench_results/bench.json`` with machine info.
+
+Usage::
+
+    python scripts/bench.py                     # every config, durations capped at 5 s
+    python scripts/bench.py configs/link_*.yaml --max-duration 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+from biosim._gl import ensure_headless_gl
+
+ensure_headless_gl()
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+from biosim.config import load_config  # noqa: E402
+from biosim.core.loop import simulate  # noqa: E402
+from biosim.core.record import Recorder  # noqa: E402
+from biosim.runner import build_model, prepare  # noqa: E402
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def bench_config(path: str, max_duration: float, repeats: int) -> dict:
+    cfg = load_config(path)
+    duration = min(cfg.sim.duration_s, max_duration)
+    cfg = load_config(path, [f"sim.duration_s={duration!r}"])
+    _, model = build_model(cfg)
+    n_phys = cfg.sim.n_control_steps * cfg.sim.n_substeps
+
+    bare, loop = [], []
+    for _ in range(repeats):
+        data, _, _ = prepare(cfg, model)
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, n_phys)
+        bare.append(time.perf_counter() - t0)
+
+        data, controller, _ = prepare(cfg, model)
+        rec = Recorder(model, cfg.sim.n_control_steps + 1)
+        outcome = simulate(model, data, controller, cfg.sim, rec)
+        if outcome.diverged:
+            raise SystemExit(f"{path}: diverged during benchmark: {outcome.diverged}")
+        loop.append(outcome.wall_time_s)
+    t_bare, t_loop = min(bare), min(loop)
+    return {
+        "config": path,
+        "system": cfg.system,
+        "variant": cfg.variant,
+        "integrator": cfg.sim.integrator,
+        "timestep_s": cfg.sim.timestep_s,
+        "substeps_per_control": cfg.sim.n_substeps,
+        "sim_time_s": cfg.sim.n_control_steps * cfg.sim.ctrl_dt_s,
+        "physics_steps": n_phys,
+        "bare_steps_per_s": n_phys / t_bare,
+        "loop_steps_per_s": n_phys / t_loop,
+        "loop_over_bare": t_bare / t_loop,
+        "realtime_factor": cfg.sim.n_control_steps * cfg.sim.ctrl_dt_s / t_loop,
+        "nq": model.nq,
+        "nv": model.nv,
+        "nu": model.nu,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("configs", nargs="*", help="config files (default: configs/*.yaml)")
+    ap.add_argument("--max-duration", type=float, default=5.0, help="cap each run (s)")
+    ap.add_argument("--repeats", type=int, default=2, help="best of N")
+    ap.add_argument("--out", type=Path, default=Path("bench_results/bench.json"))
+    args = ap.parse_args(argv)
+    paths = args.configs or sorted(glob.glob("configs/*.yaml"))
+    rows = []
+    for p in paths:
+        rows.append(bench_config(p, args.max_duration, args.repeats))
+        print(f"  measured {p}", file=sys.stderr)
+    cols = ("steps", "bare st/s", "loop st/s", "loop/bare", "x realtime")
+    head = f"{'config':38} " + " ".join(f"{c:>11}" for c in cols)
+    print(head)
+    print("-" * len(head))
+    for r in rows:
+        print(
+            f"{Path(r['config']).name:38} {r['physics_steps']:>11d} "
+            f"{r['bare_steps_per_s']:>11.0f} {r['loop_steps_per_s']:>11.0f} "
+            f"{r['loop_over_bare']:>11.2f} {r['realtime_factor']:>11.2f}"
+        )
+    machine = {
+        "cpu": _cpu_name(),
+        "cpu_count": os.cpu_count(),
+        "platform": platform.platform(),
+        "python": sys.version.split()[0],
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+    }
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps({"machine": machine, "results": rows}, indent=2) + "\n")
+    print(f"wrote {args.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
