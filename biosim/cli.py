@@ -55,6 +55,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from biosim.errors import BiosimError
 
     args = _parser().parse_args(argv)
+    _route_mujoco_warnings()
     try:
         if args.command == "run":
             return _run(args)
@@ -67,6 +68,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("biosim: interrupted; no run directory was written", file=sys.stderr)
         return 130
+
+
+def _route_mujoco_warnings() -> None:
+    """Print MuJoCo's warnings on stderr instead of appending them to ./MUJOCO_LOG.TXT.
+
+    The loop's guard turns every warning into a divergence diagnostic of its own; this only
+    keeps MuJoCo from writing log files into whatever folder the user ran from.
+    """
+    import mujoco
+
+    mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
 
 
 def _run(args: argparse.Namespace) -> int:
