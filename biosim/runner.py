@@ -226,8 +226,16 @@ def _git_revision() -> str | None:
     return rev + ("-dirty" if dirty else "")
 
 
+def _dist_version(version: Any, missing: type[Exception], dist: str) -> str | None:
+    try:
+        return version(dist)
+    except missing:
+        return None
+
+
 def _provenance(cfg: ExperimentConfig, outcome: Any, wall_s: float, n_frames: int) -> dict:
-    import dm_control
+    from importlib.metadata import PackageNotFoundError, version
+
     import scipy
 
     import biosim
@@ -238,7 +246,7 @@ def _provenance(cfg: ExperimentConfig, outcome: Any, wall_s: float, n_frames: in
         "mujoco": mujoco.__version__,
         "numpy": np.__version__,
         "scipy": scipy.__version__,
-        "dm_control": getattr(dm_control, "__version__", "unknown"),
+        "dm_control": _dist_version(version, PackageNotFoundError, "dm-control"),
         "python": sys.version.split()[0],
         "platform": platform.platform(),
         "machine": platform.machine(),

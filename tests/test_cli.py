@@ -195,3 +195,18 @@ def test_model_xml_is_the_model_that_ran(tmp_path: Path) -> None:
     again = mujoco.MjModel.from_xml_string((out / "model.xml").read_text())
     for arr in ("body_mass", "body_pos", "jnt_stiffness", "dof_damping", "eq_data"):
         assert getattr(again, arr).tobytes() == getattr(model, arr).tobytes(), arr
+
+
+def test_interrupted_run_leaves_nothing_that_looks_complete(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import biosim.runner
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(biosim.runner, "write_csv", interrupted)
+    code, out = _run(tmp_path, *SHORT, "--no-video")
+    assert code == 130
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
