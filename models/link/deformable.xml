@@ -31,7 +31,7 @@
         <geom name="link_com_geom" size="0.048" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
       </body>
       <body name="link_end" pos="0 0 -0.4715">
-        <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+        <inertial pos="0 0 0" mass="1e-05" diaginertia="1e-09 1e-09 1e-09"/>
         <joint name="link_slide" type="slide" axis="0 0 -1"/>
         <geom name="link_lower_geom" size="0.0225 0.0964218" pos="0 0 0.0964218" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.3 0.55 0.8 1" density="0"/>
         <site name="link_tip" size="0.012" rgba="1 0.3 0.2 1"/>
@@ -40,7 +40,7 @@
   </worldbody>
 
   <equality>
-    <joint name="link_length_coupling" joint1="link_slide" joint2="link_com_slide" polycoef="0 1.69205 0 0 0" solref="0.001"/>
+    <joint name="link_length_coupling" joint1="link_slide" joint2="link_com_slide" polycoef="0 1.69205 0 0 0" solref="0.001" solimp="0.99 0.99"/>
   </equality>
 
   <actuator>

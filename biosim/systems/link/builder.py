@@ -119,6 +119,9 @@ def build(params: LinkParams, variant: str = "deformable") -> mujoco.MjSpec:
             name2=names.COM_SLIDE,
             data=[0.0, 1.0 / n, 0.0, 0.0, 0.0] + [0.0] * 7,
             solref=[p.coupling_timeconst_s, 1.0],
+            # Impedance 0.99 (MuJoCo's default is 0.9-0.95): the coupling then sags under the
+            # end's free-fall acceleration by g tc^2 (1-d) d ~ 1e-7 m instead of ~1e-6 m.
+            solimp=[0.99, 0.99, 0.001, 0.5, 2.0],
         )
         eq.info = "link.builder: COM at n*l: dl = s / n"
 

@@ -39,7 +39,7 @@ class LinkParams:
         pivot_height_m: height of the pole A above the floor (display only).
         max_hinge_torque_n_m: |M| limit of the pole motor.
         end_mass_kg: marker mass of the far end B. MuJoCo rejects massless moving bodies; it
-            is 1e-5 of m and is part of the reference equations the tests integrate.
+            is 1e-6 of m and is part of the reference equations the tests integrate.
         link_body_mass_kg: marker mass of the hinge body, at the pole (no gravity moment).
         coupling_timeconst_s: solref time constant of the equality keeping the COM at n*l;
             must stay above 2 timesteps.
@@ -55,7 +55,7 @@ class LinkParams:
     gravity_m_per_s2: PositiveFloat = 9.81
     pivot_height_m: PositiveFloat = 1.0
     max_hinge_torque_n_m: PositiveFloat = 100.0
-    end_mass_kg: PositiveFloat = 1e-4
+    end_mass_kg: PositiveFloat = 1e-5
     link_body_mass_kg: PositiveFloat = 1e-4
     coupling_timeconst_s: PositiveFloat = 1e-3
 

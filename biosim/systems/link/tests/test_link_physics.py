@@ -23,8 +23,8 @@ from biosim.systems.link.params import LinkParams
 PERIOD_REL_TOL = 0.005
 # Issue #2: RMS angle error of MuJoCo vs the scipy reference over 5 s (RK4, config timestep).
 ANGLE_RMS_TOL_RAD = 1e-4
-# Length error allowed: the soft equality coupling lags by ~3e-6 m (0.1 % of the stretch).
-LENGTH_RMS_TOL_M = 1e-5
+# Length error allowed: the soft length coupling sags by ~1e-7 m (measured RMS 1.5e-7 m).
+LENGTH_RMS_TOL_M = 1e-6
 # Issue #2: relative energy drift of the undamped, unforced link over 5 s.
 ENERGY_DRIFT_TOL = 1e-6
 # Issue #2: static extension within 0.1 % of n m g / k (001 Eq. 18 at rest).
