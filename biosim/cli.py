@@ -28,10 +28,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument(
         "--set",
         dest="overrides",
-        action="append",
+        action="extend",
+        nargs="+",
         default=[],
         metavar="KEY.PATH=VALUE",
-        help="override a config value, e.g. --set sim.duration_s=2 (repeatable)",
+        help="override config values, e.g. --set sim.duration_s=2 params.mass_kg=5 (repeatable)",
     )
     r.add_argument("--out", type=Path, help="run directory to create (must not exist)")
     r.add_argument("--no-video", action="store_true", help="skip video rendering")

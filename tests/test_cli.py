@@ -210,3 +210,10 @@ def test_interrupted_run_leaves_nothing_that_looks_complete(
     assert code == 130
     assert not out.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_set_takes_several_overrides(tmp_path: Path) -> None:
+    code, out = _run(tmp_path, "--set", "sim.duration_s=0.2", "params.mass_kg=5.0", "--no-video")
+    assert code == 0
+    cfg = (out / "config.yaml").read_text()
+    assert "mass_kg: 5.0" in cfg and "duration_s: 0.2" in cfg
