@@ -148,6 +148,8 @@ class OutputConfig:
         fps: video frame rate; frames are sampled from the recording by time.
         camera: camera override; ``None`` uses the system's default.
         plots: write the system's PNG plots.
+        playback_speed: sim seconds per video second (2 plays a slow motion twice as fast).
+        shadows: render shadows (about half the cost of a software-rendered frame).
     """
 
     dir: Str = "runs"
@@ -157,6 +159,8 @@ class OutputConfig:
     fps: Annotated[int, Strict(), Field(ge=1, le=240)] = 30
     camera: CameraConfig | None = None
     plots: Bool = True
+    playback_speed: Annotated[float, Strict(), Field(gt=0, le=100)] = 1.0
+    shadows: Bool = True
 
 
 @dataclasses.dataclass(frozen=True)

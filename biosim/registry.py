@@ -100,6 +100,7 @@ class SystemEntry:
 # name -> "module:attribute"; import happens on first lookup.
 _ENTRIES: dict[str, str] = {
     "link": "biosim.systems.link.system:SYSTEM",
+    "centipede": "biosim.systems.centipede.system:SYSTEM",
 }
 
 

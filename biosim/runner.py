@@ -167,7 +167,9 @@ def run_experiment(
 
             cam = cfg.output.camera or entry.camera
             o = cfg.output
-            frames = render_frames(model, arrays, cam, o.width, o.height, o.fps)
+            frames = render_frames(
+                model, arrays, cam, o.width, o.height, o.fps, o.playback_speed, o.shadows
+            )
             n_frames = write_video(tmp / "video.mp4", frames, o.fps)
         wall = _time.perf_counter() - t_start
         write_json(tmp / "provenance.json", _provenance(cfg, outcome, wall, n_frames))

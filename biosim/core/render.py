@@ -17,11 +17,11 @@ from biosim.core.record import replay
 from biosim.errors import ConfigError
 
 
-def frame_indices(time: np.ndarray, fps: int) -> np.ndarray:
-    """Indices of the recorded samples nearest to each frame time ``k / fps``."""
+def frame_indices(time: np.ndarray, fps: int, playback_speed: float = 1.0) -> np.ndarray:
+    """Indices of the recorded samples nearest to each frame time ``k * playback_speed / fps``."""
     if len(time) == 0:
         return np.zeros(0, dtype=int)
-    t_frames = np.arange(time[0], time[-1] + 1e-12, 1.0 / fps)
+    t_frames = np.arange(time[0], time[-1] + 1e-12, playback_speed / fps)
     idx = np.searchsorted(time, t_frames)
     idx = np.clip(idx, 0, len(time) - 1)
     prev = np.clip(idx - 1, 0, len(time) - 1)
@@ -60,6 +60,8 @@ def render_frames(
     width: int,
     height: int,
     fps: int,
+    playback_speed: float = 1.0,
+    shadows: bool = True,
     scene_option: mujoco.MjvOption | None = None,
 ) -> Iterator[np.ndarray]:
     """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``."""
@@ -69,9 +71,10 @@ def render_frames(
     data = mujoco.MjData(model)
     camera = make_camera(model, cam)
     with mujoco.Renderer(model, height=height, width=width) as renderer:
-        for i in frame_indices(arrays["time"], fps):
+        for i in frame_indices(arrays["time"], fps, playback_speed):
             replay(model, arrays, int(i), data)
             renderer.update_scene(data, camera=camera, scene_option=scene_option)
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
             yield renderer.render().copy()
 
 

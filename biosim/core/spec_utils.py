@@ -22,6 +22,8 @@ def new_spec(model_name: str, gravity: Sequence[float] = (0.0, 0.0, -9.81)) -> m
     spec.option.gravity = list(gravity)
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
+    # Software (Mesa EGL) rendering spends most of a frame on the 4096^2 default shadow map.
+    spec.visual.quality.shadowsize = 1024
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     spec.visual.headlight.diffuse = [0.6, 0.6, 0.6]
     spec.add_texture(

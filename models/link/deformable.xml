@@ -7,6 +7,7 @@
 
   <visual>
     <global offwidth="1280" offheight="960"/>
+    <quality shadowsize="1024"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.6 0.6 0.6"/>
   </visual>
 

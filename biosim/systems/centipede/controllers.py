@@ -1,0 +1,382 @@
+"""Controllers of the centipede limb: the paper's recursive pipeline (000 Sec. 5) and the
+open-loop input experiments of Figs. 9-11.
+
+All of them drive only the two input tendons (tension >= 0, g mm/s^2). Each tick of the
+tracking controllers (every ctrl_dt, the paper's dt = 0.01 s):
+
+1. IK by the paper's recursion Phi <- Phi + J^+ (p_ref - FK(Phi)) with the closed-form
+   Jacobian of Eq. 3 (:func:`kinematics.solve_ik`), stopped by the relative-error criterion.
+   Its two redundant directions are resolved toward the passive equilibrium: the distal
+   joints of a real limb settle where the network puts them (phi_2..4 = H (phi0, phi1)), so
+   the null-space posture is that manifold. Forward prediction FK(Phi_ref) of the tip.
+2. The reduced three-muscle fork (Definition 4) gives (l1, l2, l_xi) for the predicted tip by
+   the closed form of SYSTEMS.md 1.3(f); the paper's Newton step with Q^-1 is singular (Q has
+   rank 2), see :func:`kinematics.fork_lengths`. It is logged with the tangential tip force
+   f_T = I theta''/(l2 + l_xi) (Sec. 5.2). The fork is the paper's abstract map, not the
+   MuJoCo tendon geometry, so the forces use the lengths of the model's own input tendons at
+   Phi_ref (the same quantity the fork approximates).
+3. Forces (Sec. 5.2): f = f_model - m l''_ref + kp (l - l_ref) + kd (l' - l'_ref), with the
+   speeds and accelerations of the references by finite differences, f_model the tensions
+   that hold the limb on its reference against the passive network and inertia
+   (``mj_inverse`` on a scratch copy of the model, projected on phi0, phi1, where the inputs
+   act), clipped to the pull-only range.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from biosim.systems.centipede import kinematics, muscles, names, statics
+from biosim.systems.centipede.params import (
+    CentipedeParams,
+    ForceLawConfig,
+    GaitConfig,
+    InputLengthsConfig,
+    InputStepConfig,
+    NoGains,
+)
+
+DATA = Path(__file__).parent / "data"
+#: Cylinder radius r of the input muscles in I = r^2 m (SYSTEMS.md 1.6), mm.
+MUSCLE_RADIUS_MM = 0.05
+_LENGTH_NEWTON_TOL_MM = 1e-12
+
+
+def load_gait_points(filename: str = "gait_loop_points.csv") -> np.ndarray:
+    """The 9 gait-loop tip points (mm, paper frame) from ``data/``."""
+    rows = [
+        ln for ln in (DATA / filename).read_text().splitlines() if ln and not ln.startswith("#")
+    ]
+    header = rows[0].split(",")
+    cols = [header.index(c) for c in ("x_mm", "y_mm", "z_mm")]
+    return np.array([[float(r.split(",")[c]) for c in cols] for r in rows[1:]])
+
+
+class GaitReference:
+    """Smooth closed tip path through the 9 loop points, point k at t = k cycle / 9 [C].
+
+    The loop lies within about 1 um of full extension (the passive network keeps the distal
+    joints nearly straight), so a Cartesian spline bulges outside the reach sphere and
+    straight segments have corners the slow, over-damped limb cannot follow. The points are
+    therefore interpolated on the limb's own reachable surface: each point's IK solution
+    (with the passive-manifold posture) gives (phi0, phi1); a periodic cubic spline of those
+    and the distal joints at H (phi0, phi1) give a pose whose Eq. 3 tip is the reference.
+    The reference passes through every point (to the IK tolerance) and is always reachable.
+    """
+
+    def __init__(
+        self, points: np.ndarray, cycle_s: float, links: tuple[float, ...], H: np.ndarray
+    ) -> None:
+        self.points = points
+        self.cycle_s = cycle_s
+        self.links = links
+        self.H = H
+        n = len(points)
+        phi = np.zeros(5)
+        proximal = []
+        for p in points:
+            phi = kinematics.solve_ik(p, phi, links, posture=self.posture).phi
+            proximal.append(phi[:2])
+        knots = np.arange(n + 1) * cycle_s / n
+        self._spline = CubicSpline(knots, np.vstack([proximal, proximal[:1]]), bc_type="periodic")
+
+    def posture(self, phi: np.ndarray) -> np.ndarray:
+        """The passive-manifold pose with phi's proximal angles: (phi0, phi1, H (phi0, phi1))."""
+        out = np.array(phi, dtype=float)
+        out[2:] = self.H @ out[:2]
+        return out
+
+    def pose(self, t: float) -> np.ndarray:
+        """(5,) pose whose tip is the reference at time t."""
+        return self.posture(np.r_[self._spline(t % self.cycle_s), 0.0, 0.0, 0.0])
+
+    def __call__(self, t: float) -> np.ndarray:
+        return kinematics.forward(self.pose(t), self.links)
+
+
+class _InputForceLaw:
+    """Section 5.2 force law on lev_tr_a / lev_tr_b around a joint-space reference."""
+
+    def __init__(self, cfg: ForceLawConfig, params: CentipedeParams, model: mujoco.MjModel) -> None:
+        self.cfg = cfg
+        self.params = params
+        self._scratch = mujoco.MjData(model)
+        self._tendons = [model.tendon(t).id for t in names.INPUTS]
+        self._J = np.zeros((model.ntendon, model.nv))
+        self._ctrl = np.zeros(model.nu)
+        self._lo = model.actuator_ctrlrange[:, 0].copy()
+        self._hi = model.actuator_ctrlrange[:, 1].copy()
+        self.feedforward = np.zeros(2)
+
+    def lengths(self, model: mujoco.MjModel, phi: np.ndarray) -> np.ndarray:
+        """Input tendon lengths at joint angles phi (MuJoCo's own tendon geometry)."""
+        d = self._scratch
+        d.qpos[:] = phi
+        mujoco.mj_kinematics(model, d)
+        mujoco.mj_comPos(model, d)
+        mujoco.mj_tendon(model, d)
+        return d.ten_length[self._tendons].copy()
+
+    def __call__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        phi: tuple[np.ndarray, np.ndarray, np.ndarray],
+        length: tuple[np.ndarray, np.ndarray, np.ndarray],
+        dt: float,
+    ) -> np.ndarray:
+        """Tensions from references at t - dt, t, t + dt (central differences)."""
+        c = self.cfg
+        l_ref = length[1]
+        l_dot = (length[2] - length[0]) / (2 * dt)
+        l_ddot = (length[2] - 2 * length[1] + length[0]) / (dt * dt)
+        f = -c.muscle_mass_g * l_ddot
+        if c.model_feedforward:
+            d = self._scratch
+            d.qpos[:] = phi[1]
+            d.qvel[:] = (phi[2] - phi[0]) / (2 * dt)
+            d.qacc[:] = (phi[2] - 2 * phi[1] + phi[0]) / (dt * dt)
+            mujoco.mj_inverse(model, d)
+            mujoco.mju_sparse2dense(
+                self._J, d.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+            )
+            moment = -self._J[self._tendons, :2].T  # generalised force per unit tension
+            self.feedforward = np.linalg.solve(moment, d.qfrc_inverse[:2])
+            f = f + self.feedforward
+        meas = data.ten_length[self._tendons]
+        rate = data.ten_velocity[self._tendons]
+        f = f + c.kp_per_s2 * (meas - l_ref) + c.kd_per_s * (rate - l_dot)
+        np.clip(f, self._lo, self._hi, out=self._ctrl)
+        return self._ctrl
+
+
+class GaitTracker:
+    """The paper's recursive pipeline tracking the 9-point gait loop (000 Sec. 5, Fig. 14)."""
+
+    def __init__(self, cfg: GaitConfig, params: CentipedeParams, model: mujoco.MjModel) -> None:
+        self.cfg = cfg
+        self.params = params
+        self.links = params.links_mm
+        self.points = load_gait_points(cfg.points_file)
+        self.law = _InputForceLaw(cfg.force, params, model)
+        self.H = statics.distal_coupling(model)
+        self.ref = GaitReference(self.points, cfg.cycle_s, self.links, self.H)
+        lev_a, lev_b = muscles.muscle("lev.tr.a"), muscles.muscle("lev.tr.b")
+        theta_rest = math.acos(float(lev_a.unit @ lev_b.unit))
+        self._fork_rest = kinematics.fork_rest(lev_a.length_mm, lev_b.length_mm, theta_rest, 0.0)
+        reach = params.limb_length_mm
+        self._l_xi = reach - lev_b.length_mm  # fork tip at the rest reach (see README)
+        self._theta_rest = theta_rest
+        # m_xi = m1 + m2 + m3 + m4 (segments), SYSTEMS.md 1.6.
+        self._m_xi = params.m1_g + params.m2_g + params.m3_g + params.m4_g
+
+    def _posture(self, phi: np.ndarray) -> np.ndarray:
+        return self.ref.posture(phi)
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        self._model = model
+        self._cache: dict[int, _Sample] = {}
+        self._warm = self._posture(np.array(data.qpos[:5]))
+        self._now = self._sample(0.0)
+        self._f_t = 0.0
+
+    def _fork_of(self, p: np.ndarray) -> tuple[np.ndarray, float]:
+        # The fork plane is the leg plane: horizontal reach and elevation of the predicted tip,
+        # turned so that the rest pose sits at the fork's rest angle (README, "Fork").
+        reach = math.hypot(p[0], p[2])
+        r, ang = math.hypot(reach, p[1]), math.atan2(p[1], reach) + self._theta_rest
+        l1, l2, l_xi = kinematics.fork_lengths(
+            r * math.cos(ang), r * math.sin(ang), self._fork_rest.d_s, self._l_xi
+        )
+        return np.array([l1, l2, l_xi]), ang
+
+    def _sample(self, t: float) -> _Sample:
+        """Reference, IK, prediction, input lengths and fork at time t (cached by time).
+
+        With fd_step_s equal to ctrl_dt, Phi(t + h) of one tick is Phi(t) of the next, so each
+        tick solves one new IK (warm-started from the latest solution).
+        """
+        key = round(t * 1e9)
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        p_ref = self.ref(t)
+        c = self.cfg
+        sol = kinematics.solve_ik(
+            p_ref,
+            self._warm,
+            self.links,
+            c.ik_tolerance,
+            c.ik_max_iterations,
+            c.ik_damping_mm,
+            self._posture,
+        )
+        self._warm = sol.phi
+        tip = kinematics.forward(sol.phi, self.links)
+        fork, ang = self._fork_of(tip)
+        out = _Sample(p_ref, sol, tip, self.law.lengths(self._model, sol.phi), fork, ang)
+        if len(self._cache) > 8:
+            self._cache.pop(next(iter(self._cache)))
+        self._cache[key] = out
+        return out
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        t, h = float(data.time), self.cfg.fd_step_s
+        before, now, after = (self._sample(t + k * h) for k in (-1, 0, 1))
+        self._now = now
+        th_dd = (after.theta - 2 * now.theta + before.theta) / (h * h)
+        inertia = MUSCLE_RADIUS_MM**2 * self._m_xi
+        self._f_t = inertia * th_dd / (now.fork[1] + now.fork[2])
+        phi = (before.ik.phi, now.ik.phi, after.ik.phi)
+        lengths = (before.lengths, now.lengths, after.lengths)
+        return self.law(model, data, phi, lengths, h)
+
+    def telemetry(self) -> dict[str, np.ndarray | float]:
+        now = self._now
+        return {
+            "tip_ref_mm": now.p_ref,
+            "tip_predicted_mm": now.tip,
+            "phi_ref_rad": now.ik.phi,
+            "fork_lengths_mm": now.fork,
+            "tangential_force": self._f_t,
+            "ik_iterations": float(now.ik.iterations),
+            "ik_relative_error": now.ik.relative_error,
+            "tension_feedforward": self.law.feedforward.copy(),
+        }
+
+
+@dataclasses.dataclass(frozen=True)
+class _Sample:
+    p_ref: np.ndarray
+    ik: kinematics.IKResult
+    tip: np.ndarray
+    lengths: np.ndarray
+    fork: np.ndarray
+    theta: float
+
+
+class InputLengthTracker:
+    """Prescribed input-muscle shortenings (000 Figs. 9-10) through the same force law.
+
+    l_ref,a(t) = l_rest,a - A_a (1 - cos 2 pi f t)/2 and the same for b, started later by
+    phase_b / (2 pi f). The joint reference is the passive-equilibrium pose with those input
+    lengths (Newton on (phi0, phi1), distal joints on H (phi0, phi1)).
+    """
+
+    def __init__(
+        self, cfg: InputLengthsConfig, params: CentipedeParams, model: mujoco.MjModel
+    ) -> None:
+        self.cfg = cfg
+        self.law = _InputForceLaw(cfg.force, params, model)
+        self.H = statics.distal_coupling(model)
+        self._rest = self.law.lengths(model, np.zeros(model.nq))
+        self._model = model
+
+    def lengths_ref(self, t: float) -> np.ndarray:
+        c = self.cfg
+        w = 2 * math.pi * c.frequency_hz
+        amp = np.array([c.shortening_a_mm, c.shortening_b_mm])
+        # lev.tr.b starts phase_b / w later; before its start a muscle stays at rest length.
+        local = np.maximum(0.0, t - np.array([0.0, c.phase_b_rad]) / w)
+        return self._rest - amp * (1 - np.cos(w * local)) / 2
+
+    def _pose(self, target: np.ndarray, start: np.ndarray) -> np.ndarray:
+        phi = start.copy()
+        for _ in range(20):
+            res = self.law.lengths(self._model, phi) - target
+            if np.abs(res).max() < _LENGTH_NEWTON_TOL_MM:
+                break
+            jac = np.empty((2, 2))
+            for j in range(2):
+                e = np.zeros(5)
+                e[j] = 1e-7
+                e[2:] = self.H[:, j] * 1e-7
+                jac[:, j] = (
+                    self.law.lengths(self._model, phi + e) - self.law.lengths(self._model, phi - e)
+                ) / 2e-7
+            dp = np.linalg.solve(jac, -res)
+            phi[:2] += dp
+            phi[2:] = self.H @ phi[:2]
+        return phi
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        h = self.cfg.fd_step_s
+        self._phi = [self._pose(self.lengths_ref(k * h), np.zeros(5)) for k in (-1, 0, 1)]
+        self._t = 0.0
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        t, h = float(data.time), self.cfg.fd_step_s
+        self._t = t
+        targets = [self.lengths_ref(t + k * h) for k in (-1, 0, 1)]
+        self._phi = [self._pose(g, q) for g, q in zip(targets, self._phi, strict=True)]
+        return self.law(model, data, tuple(self._phi), tuple(targets), h)
+
+    def telemetry(self) -> dict[str, np.ndarray]:
+        return {"input_length_ref_mm": self.lengths_ref(self._t), "phi_ref_rad": self._phi[1]}
+
+
+class InputStep:
+    """Open-loop tension step on the inputs at ``step_time_s`` (000 Fig. 11)."""
+
+    def __init__(
+        self, cfg: InputStepConfig, params: CentipedeParams, model: mujoco.MjModel
+    ) -> None:
+        self.cfg = cfg
+        self._on = np.array([cfg.tension_a, cfg.tension_b])
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        self._off = np.zeros(model.nu)
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        if model.nu == 0:
+            return self._off
+        return self._on if data.time >= self.cfg.step_time_s - 1e-12 else self._off
+
+
+class Passive:
+    """No input: the free response of the network (and of the isolated elements)."""
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        self._zero = np.zeros(model.nu)
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        return self._zero
+
+
+def _need_limb(variant: str, what: str) -> None:
+    if variant != "limb":
+        from biosim.errors import ConfigError
+
+        raise ConfigError("controller.name", what, "a controller for the 'limb' variant")
+
+
+def make_gait(
+    cfg: GaitConfig, params: CentipedeParams, variant: str, model: mujoco.MjModel
+) -> GaitTracker:
+    _need_limb(variant, "gait_tracking")
+    return GaitTracker(cfg, params, model)
+
+
+def make_inputs(
+    cfg: InputLengthsConfig, params: CentipedeParams, variant: str, model: mujoco.MjModel
+) -> InputLengthTracker:
+    _need_limb(variant, "input_lengths")
+    return InputLengthTracker(cfg, params, model)
+
+
+def make_step(
+    cfg: InputStepConfig, params: CentipedeParams, variant: str, model: mujoco.MjModel
+) -> InputStep:
+    return InputStep(cfg, params, model)
+
+
+def make_passive(
+    cfg: NoGains, params: CentipedeParams, variant: str, model: mujoco.MjModel
+) -> Passive:
+    return Passive()

@@ -1,0 +1,206 @@
+"""Closed forms of 000 Sec. 4-5: Eq. 3 forward kinematics, its Jacobian, the paper's IK
+recursion, and the reduced three-muscle fork (Definition 4), corrected per SYSTEMS.md 1.3-1.4.
+
+All lengths mm, angles rad, in the paper's frame (y elevation, straight leg along +z).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+#: Relative tip error that stops the IK recursion (eps_p, SYSTEMS.md 1.6).
+IK_TOLERANCE = 1e-6
+
+
+def forward(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
+    """Tip position of 000 Eq. 3.
+
+    x = sin(phi0) S, y = sum l_i sin(c_i), z = cos(phi0) S, with c_i = phi1 + ... + phi_i and
+    S = sum l_i cos(c_i).
+
+    Args:
+        phi: (phi0, ..., phi4), rad.
+        links: (l1, l2, l3, l4), mm.
+
+    Returns:
+        (3,) tip position, mm.
+    """
+    c = np.cumsum(phi[1:5])
+    ell = np.asarray(links, dtype=float)
+    s = float(ell @ np.cos(c))
+    return np.array([math.sin(phi[0]) * s, float(ell @ np.sin(c)), math.cos(phi[0]) * s])
+
+
+def jacobian(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
+    """Closed-form 3x5 Jacobian d(tip)/d(Phi) of Eq. 3 (SYSTEMS.md 1.3(a), typo 2 fixed).
+
+    J[:, 0] = (cos phi0 S, 0, -sin phi0 S); J[:, j] = (-sin phi0 S_j, C_j, -cos phi0 S_j) with
+    S_j = sum_{i>=j} l_i sin c_i and C_j = sum_{i>=j} l_i cos c_i.
+    """
+    c = np.cumsum(phi[1:5])
+    ell = np.asarray(links, dtype=float)
+    ls, lc = ell * np.sin(c), ell * np.cos(c)
+    s_tail = np.cumsum(ls[::-1])[::-1]  # S_j, j = 1..4
+    c_tail = np.cumsum(lc[::-1])[::-1]  # C_j
+    s0, c0 = math.sin(phi[0]), math.cos(phi[0])
+    J = np.empty((3, 5))
+    J[:, 0] = (c0 * c_tail[0], 0.0, -s0 * c_tail[0])
+    J[0, 1:] = -s0 * s_tail
+    J[1, 1:] = c_tail
+    J[2, 1:] = -c0 * s_tail
+    return J
+
+
+def damped_pinv(J: np.ndarray, mu: float) -> np.ndarray:
+    """Right pseudo-inverse J^T (J J^T + mu^2 I)^-1 (000 Sec. 5.1 with typo 3 fixed)."""
+    return J.T @ np.linalg.inv(J @ J.T + mu * mu * np.eye(J.shape[0]))
+
+
+@dataclasses.dataclass
+class IKResult:
+    """Outcome of :func:`solve_ik`.
+
+    Attributes:
+        phi: (5,) joint angles.
+        iterations: recursion steps taken.
+        relative_error: |p_ref - FK(phi)| / |p_ref| at the end.
+        converged: relative_error < tolerance.
+    """
+
+    phi: np.ndarray
+    iterations: int
+    relative_error: float
+    converged: bool
+
+
+def solve_ik(
+    p_ref: np.ndarray,
+    phi_start: np.ndarray,
+    links: Sequence[float],
+    tolerance: float = IK_TOLERANCE,
+    max_iterations: int = 50,
+    mu: float = 1e-3,
+    posture: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> IKResult:
+    """The paper's IK recursion Phi_{t+1} = Phi_t + J^+ (p_ref - FK(Phi_t)) (000 Sec. 5.1).
+
+    Stops on the relative-error criterion |p_ref - FK| / |p_ref| < tolerance. J^+ is the damped
+    right pseudo-inverse; with two redundant joints an optional null-space term
+    (I - J^+ J)(posture(Phi) - Phi) chooses among the solutions (SYSTEMS.md 1.3(b)).
+    Angles are wrapped to (-pi, pi].
+
+    Args:
+        p_ref: (3,) target tip, mm.
+        phi_start: (5,) first guess.
+        links: (l1..l4).
+        tolerance: eps_p.
+        max_iterations: cap.
+        mu: damping of the pseudo-inverse, mm.
+        posture: optional Phi -> preferred Phi for the null-space term.
+    """
+    phi = np.array(phi_start, dtype=float)
+    scale = max(float(np.linalg.norm(p_ref)), 1e-12)
+    err = float(np.linalg.norm(p_ref - forward(phi, links))) / scale
+    k = 0
+    while err >= tolerance and k < max_iterations:
+        J = jacobian(phi, links)
+        Jp = damped_pinv(J, mu)
+        step = Jp @ (p_ref - forward(phi, links))
+        if posture is not None:
+            step += (np.eye(5) - Jp @ J) @ (posture(phi) - phi)
+        phi = np.arctan2(np.sin(phi + step), np.cos(phi + step))
+        err = float(np.linalg.norm(p_ref - forward(phi, links))) / scale
+        k += 1
+    return IKResult(phi, k, err, err < tolerance)
+
+
+# --- The reduced three-muscle fork (000 Definition 4, Sec. 5.1; SYSTEMS.md 1.3(e)-(f)) ---
+
+
+def reduced_network_length(lengths: dict[str, float]) -> float:
+    """l_xi of 000 Eq. 34 (parallel averages, series sums, Delta-Y), not the printed Eq. 57c.
+
+    Args:
+        lengths: element lengths ``b1, b2, c1, c2, d, e1, e2, f1, f2, g, h1, h2, h3`` (mm).
+    """
+    x = lengths
+    lb = (x["b1"] + x["b2"]) / 2
+    le = (x["e1"] + x["e2"]) / 2
+    lf = (x["f1"] + x["f2"]) / 2
+    lh = (x["h1"] + x["h2"] + x["h3"]) / 3
+    ldeg = (x["d"] + le + x["g"]) / 2
+    la = lb + le + lf
+    e1, e2, e3 = lb * le / la, lb * lf / la, le * lf / la
+    return e1 + (e2 + ldeg) / 2 + (e3 + lh) / 2
+
+
+@dataclasses.dataclass(frozen=True)
+class Fork:
+    """Geometry of the three-muscle fork: l1 horizontal from the pivot, l2 and l_xi collinear.
+
+    Attributes:
+        d_s: offset of l1 along the horizontal (mm); SYSTEMS.md 1.6: l1 - l2 cos theta_rest.
+        l1, l2, l_xi: muscle lengths (mm).
+    """
+
+    d_s: float
+    l1: float
+    l2: float
+    l_xi: float
+
+    @property
+    def u(self) -> float:
+        return (self.l1 - self.d_s) / self.l2
+
+    @property
+    def theta(self) -> float:
+        """theta_xi = arccos((l1 - d_s)/l2)."""
+        return math.acos(max(-1.0, min(1.0, self.u)))
+
+    @property
+    def point(self) -> np.ndarray:
+        """(x_xi, y_xi) = (l2 + l_xi)(cos theta, sin theta)."""
+        r = self.l2 + self.l_xi
+        return np.array([r * self.u, r * math.sqrt(max(0.0, 1.0 - self.u**2))])
+
+
+def fork_rest(l1: float, l2: float, theta_rest: float, l_xi: float) -> Fork:
+    """The fork at rest: d_s = l1 - l2 cos(theta_rest) (SYSTEMS.md 1.6: d_s = 0.2151 mm)."""
+    return Fork(l1 - l2 * math.cos(theta_rest), l1, l2, l_xi)
+
+
+def fork_lengths(x: float, y: float, d_s: float, l_xi: float) -> tuple[float, float, float]:
+    """Input-muscle lengths (l1, l2, l_xi) that put the fork tip at (x, y).
+
+    The paper's Newton step Lambda_{t+1} = Lambda_t + Q^-1 A cannot be used: (x, y, theta) of
+    the fork are dependent (theta = atan2(y, x)), so Q = d(x, y, theta)/d(l1, l2, l_xi) has
+    rank 2 everywhere (SYSTEMS.md 1.3(f), typo 9). The consistent replacement is the closed
+    form: R = |(x, y)|, theta = atan2(y, x), l_xi kept from the passive network, l2 = R - l_xi,
+    l1 = d_s + l2 cos(theta).
+    """
+    r = math.hypot(x, y)
+    theta = math.atan2(y, x)
+    l2 = r - l_xi
+    return d_s + l2 * math.cos(theta), l2, l_xi
+
+
+def fork_q_matrix(f: Fork) -> np.ndarray:
+    """Q = d(x, y, theta)/d(l1, l2, l_xi) of the fork (SYSTEMS.md 1.3(f), corrected partials)."""
+    u, r = f.u, f.l2 + f.l_xi
+    s = math.sqrt(max(1e-300, 1.0 - u * u))
+    return np.array(
+        [
+            [r / f.l2, -u * f.l_xi / f.l2, u],
+            [-r * u / (f.l2 * s), s + r * u * u / (f.l2 * s), s],
+            [-1.0 / (f.l2 * s), u / (f.l2 * s), 0.0],
+        ]
+    )
+
+
+def critical_response(t: np.ndarray, w: float, lam: float) -> np.ndarray:
+    """l(t) = W e^(lambda t): the critically damped element started at l'(0) = lambda W."""
+    return w * np.exp(lam * np.asarray(t))

@@ -1,0 +1,236 @@
+"""The appendix muscle tables (000 Appendices A-E) and where each muscle attaches.
+
+The tables are data files (``data/appendix_*.csv``) with the printed name next to the
+corrected one (SYSTEMS.md 1.2: ``dve`` -> ``dvc``, ``dvc. 1`` -> ``dvc.1``, ``pr.ta. 1`` ->
+``pr.ta.l``, suffix `` E`` -> ``_E``). Appendix D's 24 gamma angles printed as
+pi - arccos(u_z) are kept as printed next to the consistent value.
+
+Frames. The appendix vectors come from the authors' CAD, in which the leg runs along +x (the
+coxa-tip muscles point along x: fl.un.p.fe_E is 2.78 of its 2.79 mm along x), while Eq. 3
+puts the straight leg along +z with y the elevation. The two frames share y; the appendix
+frame is the Eq. 3 frame turned by -90 deg about y::
+
+    p_leg = R p_appendix,   R = [[0, 0, -1], [0, 1, 0], [1, 0, 0]]
+
+Attachment points. The paper gives r - q only, not q. Each muscle joins the two segments of
+SYSTEMS.md 1.2's connectivity table (Theorem 1's mass differences). At the rest pose
+(all angles zero) we put the middle of the muscle at the centre of the joints it crosses,
+moved off the first crossed joint axis by ``attachment_offset_mm`` in the direction that
+makes the lever arm largest (a x u), and the two ends at mid -/+ (r - q)/2, the proximal end
+on the proximal segment. So every tendon's rest vector is exactly the appendix vector.
+The inputs lev.tr.a/b insert on the prefemur at a given point (``input_insertion_mm``).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import functools
+import math
+from pathlib import Path
+
+import numpy as np
+
+from biosim.systems.centipede import names
+from biosim.systems.centipede.params import CentipedeParams
+
+DATA = Path(__file__).parent / "data"
+
+#: Appendix (CAD) frame -> Eq. 3 frame.
+APPENDIX_TO_LEG = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+
+TRUNK = "trunk"
+_SEG_INDEX = {TRUNK: -1, "coxa": 0, "prefemur": 1, "femur": 2, "tibia": 3, "tarsus": 4}
+
+#: (proximal, distal) segment of every muscle; SYSTEMS.md 1.2 connectivity. The 19 passive
+#: trunk-coxa muscles join trunk -> coxa; a "_E" row belongs to the muscle of the same name.
+#: lev.tr.a/b: trunk -> prefemur, see README ("Input muscles"): Theorem 1 gives them m0, but a
+#: muscle ending on the coxa body spans phi0 only, and two inputs on one joint would reach a
+#: curve, not the Fig. 8 workspace; the levator trochanteris inserts past the coxa joint.
+_CONNECTIVITY = {
+    "lev.tr.a": (TRUNK, "prefemur"),
+    "lev.tr.b": (TRUNK, "prefemur"),
+    "lev.tr.co": ("coxa", "prefemur"),
+    "dep.tr": ("coxa", "prefemur"),
+    "co.fe": ("coxa", "femur"),
+    "fl.un.tr": ("coxa", "femur"),
+    "fl.un.p.fe": ("prefemur", "tarsus"),
+    "re.ti.l": ("tibia", "tarsus"),
+    "re.ti": ("tibia", "tarsus"),
+    "fl.ti": ("prefemur", "tibia"),
+    "dep.fe": ("prefemur", "femur"),
+    "pr.fe": ("prefemur", "femur"),
+    "fl.un.fe": ("femur", "tarsus"),
+    "fl.ta": ("femur", "tarsus"),
+    "pr.ta": ("femur", "tarsus"),
+    "pr.ta.l": ("femur", "tarsus"),
+}
+
+#: Which Table 2 stiffness letter each connectivity class takes [C]; the paper's reduced
+#: network (Fig. 7) names the letters but not their muscles. One letter per class.
+CLASS_LETTER = {
+    (TRUNK, "coxa"): "a",
+    (TRUNK, "prefemur"): "a",
+    ("coxa", "prefemur"): "b",
+    ("coxa", "femur"): "c",
+    ("prefemur", "femur"): "d",
+    ("prefemur", "tibia"): "e",
+    ("prefemur", "tarsus"): "f",
+    ("femur", "tarsus"): "g",
+    ("tibia", "tarsus"): "h",
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class Muscle:
+    """One appendix row.
+
+    Attributes:
+        name: corrected name (``pr.ta.l_E``).
+        name_as_printed: Appendix A's spelling.
+        group: ``trunk-coxa`` or ``coxa-tip``.
+        vector_mm: r - q in the appendix frame (Appendix A).
+        length_mm: Appendix B.
+        unit: Appendix C.
+        alpha_rad, beta_rad, gamma_printed_rad: Appendix D as printed.
+        gamma_corrected_rad: arccos(u_z) of Appendix C.
+        gamma_status: ``ok`` or ``printed=pi-gamma``.
+        proximal, distal: segments it joins.
+    """
+
+    name: str
+    name_as_printed: str
+    group: str
+    vector_mm: np.ndarray
+    length_mm: float
+    unit: np.ndarray
+    alpha_rad: float
+    beta_rad: float
+    gamma_printed_rad: float
+    gamma_corrected_rad: float
+    gamma_status: str
+    proximal: str
+    distal: str
+
+    @property
+    def letter(self) -> str:
+        return CLASS_LETTER[(self.proximal, self.distal)]
+
+    @property
+    def tendon(self) -> str:
+        return names.tendon_name(self.name)
+
+    @property
+    def length_from_vector(self) -> float:
+        """|r - q| of Appendix A (mm); the tendon's rest length."""
+        return float(np.linalg.norm(self.vector_mm))
+
+    @property
+    def vector_leg_mm(self) -> np.ndarray:
+        """r - q in the Eq. 3 frame."""
+        return APPENDIX_TO_LEG @ self.vector_mm
+
+
+def _rows(filename: str) -> list[dict[str, str]]:
+    with open(DATA / filename, newline="") as fh:
+        lines = [ln for ln in fh if not ln.startswith("#")]
+    return list(csv.DictReader(lines))
+
+
+def _base_name(name: str) -> str:
+    return name[:-2] if name.endswith("_E") else name
+
+
+@functools.cache
+def load_muscles() -> tuple[Muscle, ...]:
+    """All 45 appendix muscles in Appendix A order."""
+    lengths = {r["muscle"]: float(r["length_mm"]) for r in _rows("appendix_b_lengths.csv")}
+    units = {r["muscle"]: r for r in _rows("appendix_c_unit_vectors.csv")}
+    angles = {r["muscle"]: r for r in _rows("appendix_d_angles.csv")}
+    out = []
+    for r in _rows("appendix_a_vectors.csv"):
+        name = r["muscle"]
+        u, d = units[name], angles[name]
+        if r["group"] == "trunk-coxa" and name not in _CONNECTIVITY:
+            prox, dist = TRUNK, "coxa"
+        else:
+            prox, dist = _CONNECTIVITY[_base_name(name)]
+        out.append(
+            Muscle(
+                name=name,
+                name_as_printed=r["name_as_printed"],
+                group=r["group"],
+                vector_mm=np.array([float(r["x_mm"]), float(r["y_mm"]), float(r["z_mm"])]),
+                length_mm=lengths[name],
+                unit=np.array([float(u["ux"]), float(u["uy"]), float(u["uz"])]),
+                alpha_rad=float(d["alpha_rad"]),
+                beta_rad=float(d["beta_rad"]),
+                gamma_printed_rad=float(d["gamma_rad_printed"]),
+                gamma_corrected_rad=float(d["gamma_from_C_rad"]),
+                gamma_status=d["gamma_status"],
+                proximal=prox,
+                distal=dist,
+            )
+        )
+    return tuple(out)
+
+
+def muscle(name: str) -> Muscle:
+    """The muscle of a corrected name."""
+    for m in load_muscles():
+        if m.name == name:
+            return m
+    raise KeyError(name)
+
+
+def load_torques() -> list[dict[str, str]]:
+    """Appendix E rows as printed (group, muscle, tau_x, tau_y, tau_z)."""
+    return _rows("appendix_e_torques.csv")
+
+
+def joint_z_mm(params: CentipedeParams) -> np.ndarray:
+    """z of the joints phi0..phi4 on the straight leg: 0, 0, l1, l1+l2, l1+l2+l3."""
+    l1, l2, l3, _ = params.links_mm
+    return np.array([0.0, 0.0, l1, l1 + l2, l1 + l2 + l3])
+
+
+def crossed_joints(m: Muscle) -> list[int]:
+    """Indices of the joints between the muscle's two segments."""
+    return list(range(_SEG_INDEX[m.proximal] + 1, _SEG_INDEX[m.distal] + 1))
+
+
+def attachment_points(m: Muscle, params: CentipedeParams) -> tuple[np.ndarray, np.ndarray]:
+    """World points (Eq. 3 frame, rest pose) of the muscle's proximal and distal ends.
+
+    Returns:
+        ``(proximal_point, distal_point)``; their difference is +-(r - q) of Appendix A.
+    """
+    v = m.vector_leg_mm
+    if m.name in ("lev.tr.a", "lev.tr.b"):
+        lat, dors, dist = params.input_insertion_mm
+        side = 1.0 if m.name == "lev.tr.a" else -1.0
+        insertion = np.array([side * lat, dors, dist])
+        # The trunk end is the proximal one (v points into the trunk, v_z < 0).
+        return insertion - v if v[2] > 0 else insertion + v, insertion
+    joints = crossed_joints(m)
+    zc = float(np.mean(joint_z_mm(params)[joints]))
+    axis = np.array([0.0, 1.0, 0.0]) if joints[0] == 0 else np.array([-1.0, 0.0, 0.0])
+    u = v / np.linalg.norm(v)
+    side = np.cross(axis, u)
+    if np.linalg.norm(side) < 1e-6:  # muscle along the axis: no lever arm in any case
+        side = np.cross(np.array([0.0, 0.0, 1.0]), u)
+    side /= np.linalg.norm(side)
+    mid = np.array([0.0, 0.0, zc]) + params.attachment_offset_mm * side
+    a, b = mid - v / 2, mid + v / 2
+    return (a, b) if a[2] <= b[2] else (b, a)
+
+
+def is_origin_proximal(m: Muscle, params: CentipedeParams) -> bool:
+    """True when q (the start point) is the proximal end, i.e. r - q points distally."""
+    prox, dist = attachment_points(m, params)
+    return bool(np.allclose(dist - prox, m.vector_leg_mm))
+
+
+def gamma_from_unit(m: Muscle) -> float:
+    """arccos(u_z) of Appendix C (the consistent Appendix D gamma)."""
+    return math.acos(max(-1.0, min(1.0, float(m.unit[2]))))

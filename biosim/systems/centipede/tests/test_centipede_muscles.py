@@ -1,0 +1,200 @@
+"""Appendix A-E tables and the 45 muscle tendons of the MuJoCo limb (000 Appendices, Table 2)."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from biosim.systems.centipede import muscles, names, statics
+from biosim.systems.centipede.builder import PAPER_TO_WORLD, build
+from biosim.systems.centipede.params import CentipedeParams
+
+#: Appendix A norms vs Appendix B lengths, relative (SYSTEMS.md A3: < 1e-5; 6 printed digits).
+APP_AB_RTOL = 1e-5
+#: Appendix A directions vs Appendix C unit vectors (SYSTEMS.md A3: < 2e-6).
+APP_AC_TOL = 2e-6
+#: Appendix D angles vs arccos of Appendix C (SYSTEMS.md A3: 2e-4 rad, printed rounding).
+APP_D_TOL = 2e-4
+#: Appendix D rows whose printed gamma is pi - arccos(u_z) (SYSTEMS.md 1.2 audit).
+N_GAMMA_FLIPPED = 24
+#: Tendon rest length vs Appendix B (issue: 0.5 %).
+REST_LENGTH_RTOL = 0.005
+#: Tendon rest direction vs Appendix C (issue: cosine > 0.999).
+REST_COSINE_MIN = 0.999
+#: Moment arms (MuJoCo ten_J) vs central differences of ten_length (h = 1e-6 rad).
+MOMENT_ARM_TOL_MM = 1e-7
+
+P = CentipedeParams()
+MUSCLES = muscles.load_muscles()
+
+
+@pytest.fixture(scope="module")
+def limb() -> tuple[mujoco.MjModel, mujoco.MjData]:
+    m = build(P, "limb").compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    return m, d
+
+
+def test_tables_are_complete_with_naming_fixes() -> None:
+    assert len(MUSCLES) == 45
+    printed = {m.name: m.name_as_printed for m in MUSCLES}
+    assert (
+        printed["dvc"] == "dve"
+        and printed["dvc.1"] == "dvc. 1"
+        and printed["pr.ta.l"] == "pr.ta. 1"
+    )
+    assert printed["pr.ta.l_E"] == "pr.ta. 1 E"
+    assert sum(m.group == "trunk-coxa" for m in MUSCLES) == 21
+
+
+def test_appendix_a_reproduces_b_c_d() -> None:
+    flipped = 0
+    for m in MUSCLES:
+        n = np.linalg.norm(m.vector_mm)
+        assert abs(n - m.length_mm) <= APP_AB_RTOL * m.length_mm, m.name
+        assert np.abs(m.vector_mm / n - m.unit).max() < APP_AC_TOL, m.name
+        assert abs(math.acos(m.unit[0]) - m.alpha_rad) < APP_D_TOL, m.name
+        assert abs(math.acos(m.unit[1]) - m.beta_rad) < APP_D_TOL, m.name
+        g = muscles.gamma_from_unit(m)
+        assert abs(g - m.gamma_corrected_rad) < APP_D_TOL, m.name
+        if m.gamma_status == "ok":
+            assert abs(m.gamma_printed_rad - g) < APP_D_TOL, m.name
+        else:
+            assert abs(m.gamma_printed_rad - (math.pi - g)) < APP_D_TOL, m.name
+            flipped += 1
+    assert flipped == N_GAMMA_FLIPPED
+
+
+def test_appendix_e_sums() -> None:
+    # SYSTEMS.md A4: the printed group sums and total, to the printed rounding.
+    rows = muscles.load_torques()
+    groups: dict[str, np.ndarray] = {}
+    sums = {}
+    for r in rows:
+        v = np.array([float(r["tau_x"]), float(r["tau_y"]), float(r["tau_z"])])
+        if r["muscle"] == "SUM":
+            sums[r["group"]] = v
+        elif r["muscle"] == "TOTAL":
+            total = v
+        else:
+            groups[r["group"]] = groups.get(r["group"], np.zeros(3)) + v
+
+    def last_digit(x: np.ndarray) -> np.ndarray:
+        # One unit in the 4th significant digit: the printed sums are truncated to 4-5 digits.
+        return 10.0 ** (np.floor(np.log10(np.maximum(np.abs(x), 1e-9))) - 3)
+
+    for g, v in groups.items():
+        assert (np.abs(v - sums[g]) <= last_digit(sums[g])).all(), (g, v, sums[g])
+    assert (np.abs(sum(groups.values()) - total) <= last_digit(total)).all()
+
+
+def test_tendon_rest_vectors_are_the_appendix_vectors(limb) -> None:
+    m, d = limb
+    worst_len, worst_cos = 0.0, 1.0
+    for mu in MUSCLES:
+        t = m.tendon(mu.tendon).id
+        L = d.ten_length[t]
+        worst_len = max(worst_len, abs(L - mu.length_mm) / mu.length_mm)
+        q = d.site(names.origin_site(mu.name)).xpos
+        r = d.site(names.insertion_site(mu.name)).xpos
+        v_leg = PAPER_TO_WORLD.T @ (r - q)
+        v_app = muscles.APPENDIX_TO_LEG.T @ v_leg
+        cos = float(v_app @ mu.unit / np.linalg.norm(v_app))
+        worst_cos = min(worst_cos, cos)
+        # The spring is relaxed at rest.
+        assert abs(m.tendon_lengthspring[t, 0] - L) < 1e-9
+    assert worst_len < REST_LENGTH_RTOL, worst_len
+    assert worst_cos > REST_COSINE_MIN, worst_cos
+
+
+def test_moment_arms_equal_length_differences(limb) -> None:
+    m, _ = limb
+    d = mujoco.MjData(m)
+    J = np.zeros((m.ntendon, m.nv))
+    rng = np.random.default_rng(5)
+    h = 1e-6
+    for _ in range(5):
+        phi = np.r_[rng.uniform(-0.5, 0.5), rng.uniform(-0.8, 0.8, 4)]
+        d.qpos[:] = phi
+        mujoco.mj_forward(m, d)
+        mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+        fd = np.zeros_like(J)
+        for j in range(m.nv):
+            for s in (1, -1):
+                d.qpos[:] = phi
+                d.qpos[j] += s * h
+                mujoco.mj_forward(m, d)
+                fd[:, j] += s * d.ten_length / (2 * h)
+        assert np.abs(fd - J).max() < MOMENT_ARM_TOL_MM
+
+
+def test_connectivity_and_spans(limb) -> None:
+    # Each muscle's moment arms are non-zero only on the joints between its two segments.
+    m, d = limb
+    J = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    for mu in MUSCLES:
+        row = J[m.tendon(mu.tendon).id]
+        outside = [j for j in range(5) if j not in muscles.crossed_joints(mu)]
+        assert np.abs(row[outside]).max(initial=0.0) < 1e-12, mu.name
+
+
+def test_table2_springs_and_dampers(limb) -> None:
+    m, _ = limb
+    for mu in MUSCLES:
+        t = m.tendon(mu.tendon).id
+        assert m.tendon_stiffness[t] == P.stiffness[mu.letter]
+        assert m.tendon_damping[t] == P.dampings[mu.distal]
+    assert {mu.letter for mu in MUSCLES} == set("abcdefgh")
+
+
+def test_only_the_two_inputs_are_actuated(limb) -> None:
+    m, _ = limb
+    assert m.nu == 2
+    targets = {m.tendon(int(m.actuator_trnid[a, 0])).name for a in range(m.nu)}
+    assert targets == set(names.INPUTS)
+    assert (m.actuator_trntype == mujoco.mjtTrn.mjTRN_TENDON).all()
+
+
+def test_passive_network_is_over_damped(limb) -> None:
+    """000 Def. 2: every mode critically or over-damped: all linearised eigenvalues real."""
+    m, d = limb
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    J = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    K = (J.T * m.tendon_stiffness) @ J
+    C = (J.T * m.tendon_damping) @ J
+    np.testing.assert_allclose(
+        K, statics.stiffness_matrix(m, mujoco.MjData(m), np.zeros(5), np.zeros(2)), atol=1e-5
+    )
+    A = np.block([[np.zeros((5, 5)), np.eye(5)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    ev = np.linalg.eigvals(A)
+    assert (ev.real < 0).all()
+    assert np.abs(ev.imag).max() < 1e-9 * np.abs(ev.real).max(), np.sort_complex(ev)
+
+
+def test_smaller_lever_arms_would_oscillate() -> None:
+    # The attachment offset is not in the paper; the over-damping of Def. 2 needs >= ~0.7 mm
+    # (zeta grows with the lever arm). At 0.5 mm a mode pair is complex: the test can fail.
+    m = build(CentipedeParams(attachment_offset_mm=0.5), "limb").compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    J = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    A = np.block(
+        [
+            [np.zeros((5, 5)), np.eye(5)],
+            [
+                -np.linalg.solve(M, (J.T * m.tendon_stiffness) @ J),
+                -np.linalg.solve(M, (J.T * m.tendon_damping) @ J),
+            ],
+        ]
+    )
+    assert np.abs(np.linalg.eigvals(A).imag).max() > 1e-3

@@ -1,0 +1,19 @@
+# Fig. 9 of 000_4615f409040da4ed.txt: lev.tr.a moves much more than lev.tr.b (6:1).
+# Pull-only inputs: one 16 s shortening-lengthening cycle (the passive network returns the
+# limb slowly, README "Pull-only"; the paper gives no time scale for these runs).
+system: centipede
+variant: limb
+seed: 0
+controller:
+  name: input_lengths
+  shortening_a_mm: 0.06
+  shortening_b_mm: 0.01
+  phase_b_rad: 1.5707963267948966
+  frequency_hz: 0.0625
+sim:
+  duration_s: 16.0
+  timestep_s: 1.0e-4
+  ctrl_dt_s: 1.0e-2
+  integrator: implicitfast
+output:
+  video: true
