@@ -101,6 +101,7 @@ class SystemEntry:
 _ENTRIES: dict[str, str] = {
     "link": "biosim.systems.link.system:SYSTEM",
     "centipede": "biosim.systems.centipede.system:SYSTEM",
+    "quadruped": "biosim.systems.quadruped.system:SYSTEM",
 }
 
 

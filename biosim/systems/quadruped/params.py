@@ -1,0 +1,150 @@
+"""Parameters of the C-leg quadruped (SI units: m, kg, s, N).
+
+Physical defaults are 003 Table 2 (cited there to its ref. [10]); the choices the thesis does
+not make are SYSTEMS.md 4.6 [C] and are marked so. A *planar* leg lumps the leg pair of the
+bound (003 Sec. 2.1: the front legs move together and so do the hind legs; its mass terms carry
+4 m1 + 4 m2), so it has twice the mass, inertia and stiffness of one physical leg and its
+motors twice the torque; a *spatial* leg is one physical leg. The same values drive both.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import Field, Strict
+
+from biosim.config import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
+
+PositiveInt = Annotated[int, Strict(), Field(gt=2, le=64)]
+
+#: 003 Table 2: psi runs -0.8722 .. +0.8722 rad each cycle (Table 1: psi(0) = -0.8722).
+PSI_RANGE_RAD = 0.8722
+
+
+@params_dataclass
+class QuadrupedParams:
+    """The robot, its C-legs and the ground.
+
+    Attributes:
+        body_mass_kg: M. 003 Table 2.
+        body_pitch_inertia_kg_m2: I about the pitch axis. 003 Table 2.
+        hip_spacing_m: 2L, hip to hip; the body COM is midway (L = 0.4 m). 003 Table 2.
+        hip_half_width_m: lateral half distance of the spatial hips [C: the thesis is planar].
+        link1_length_m: l1. 003 Table 2.
+        link1_mass_kg: m1, COM at l1/2 [C]. 003 Table 2.
+        link1_inertia_kg_m2: I1 about its COM. 003 Table 2.
+        c_leg_radius_m: r_l of the C. 003 Table 2 (l2 = 2 r_l = 0.325 m).
+        c_leg_mass_kg: m2, at the arc centroid [C]. 003 Table 2.
+        c_leg_inertia_kg_m2: I2 about its COM. 003 Table 2.
+        c_leg_arc_half_angle_rad: half the central angle of the arc, centred opposite the
+            knee. 2 * 0.8722 covers the Table 2 psi range exactly (SYSTEMS.md 4.3); 0.1 rad
+            of margin each side [C].
+        n_arc_capsules: capsules along the arc (polygon error < 0.2 % of the rolling radius).
+        arc_capsule_radius_m: tube radius of the arc; the capsule axes lie on r_l minus it, so
+            the rolling surface is at r_l.
+        friction: mu, sliding friction of every contact. 003 Table 2.
+        incline_rad: theta_p, ground slope rising along +x. 003 Sec. 3.3.
+        leg_stiffness_n_per_m: k of one physical leg along its chord. 003 Table 2.
+        stiffness_law: ``consistent`` (default): k_eff = k cos(c psi), positive over the whole
+            stance (SYSTEMS.md 4.6); ``as_published``: k cos(C (psi + psi0)) with C = 10,
+            clamped at 0 (it is negative over much of the sweep, SYSTEMS.md 4.4 item 1).
+        consistent_law_c: c of the consistent law; c < pi / (2 * 0.8722) keeps k_eff > 0 [C].
+        published_law_c: C of the printed law. 003 Table 2.
+        published_law_psi0_rad: psi0 of the printed law; never given a number (SYSTEMS.md 4.4
+            item 2); 0 makes the law even in psi [C].
+        appendage_min, appendage_max: range of the sliding appendage, as the factor it
+            multiplies k_eff by [C: the thesis gives the mechanism, no numbers].
+        chord_travel_m: largest chord compression before the slide's hard stop [C].
+        chord_damping_n_s_per_m: viscous damping of one physical leg's chord (zeta ~ 0.1,
+            SYSTEMS.md 4.6) [C].
+        joint_damping_n_m_s_per_rad: hip and knee damping per physical leg (SYSTEMS.md 4.6).
+        hip_torque_max_n_m, knee_torque_max_n_m: motor limits per physical leg (SYSTEMS.md 4.6).
+        contact_timeconst_s: solref time constant of the ground contact (SYSTEMS.md 4.6).
+        gravity_m_per_s2: g.
+    """
+
+    body_mass_kg: PositiveFloat = 23.0
+    body_pitch_inertia_kg_m2: PositiveFloat = 1.091
+    hip_spacing_m: PositiveFloat = 0.8
+    hip_half_width_m: PositiveFloat = 0.15
+    link1_length_m: PositiveFloat = 0.325
+    link1_mass_kg: PositiveFloat = 0.85
+    link1_inertia_kg_m2: PositiveFloat = 0.020
+    c_leg_radius_m: PositiveFloat = 0.1625
+    c_leg_mass_kg: PositiveFloat = 0.82
+    c_leg_inertia_kg_m2: PositiveFloat = 0.019
+    c_leg_arc_half_angle_rad: Annotated[float, Strict(), Field(gt=0.5, lt=math.pi)] = (
+        2 * PSI_RANGE_RAD + 0.1
+    )
+    n_arc_capsules: PositiveInt = 18
+    arc_capsule_radius_m: PositiveFloat = 0.012
+    friction: PositiveFloat = 0.35
+    incline_rad: Annotated[float, Strict(), Field(ge=-0.5, le=0.5)] = 0.1
+    leg_stiffness_n_per_m: PositiveFloat = 3600.0
+    stiffness_law: Literal["consistent", "as_published"] = "consistent"
+    consistent_law_c: Annotated[float, Strict(), Field(ge=0, lt=math.pi / (2 * PSI_RANGE_RAD))] = (
+        1.0
+    )
+    published_law_c: FiniteFloat = 10.0
+    published_law_psi0_rad: FiniteFloat = 0.0
+    appendage_min: PositiveFloat = 0.5
+    appendage_max: PositiveFloat = 2.0
+    chord_travel_m: PositiveFloat = 0.12
+    chord_damping_n_s_per_m: NonNegativeFloat = 44.0
+    joint_damping_n_m_s_per_rad: NonNegativeFloat = 0.05
+    hip_torque_max_n_m: PositiveFloat = 40.0
+    knee_torque_max_n_m: PositiveFloat = 40.0
+    contact_timeconst_s: PositiveFloat = 0.01
+    gravity_m_per_s2: PositiveFloat = 9.81
+
+    def __post_init__(self) -> None:
+        if self.appendage_max < self.appendage_min:
+            raise ValueError(
+                f"params.appendage_max={self.appendage_max!r} must be >= appendage_min"
+            )
+        if self.arc_capsule_radius_m >= 0.5 * self.c_leg_radius_m:
+            raise ValueError(
+                f"params.arc_capsule_radius_m={self.arc_capsule_radius_m!r} must be below "
+                "half the C radius"
+            )
+
+    @property
+    def half_spacing_m(self) -> float:
+        """L, hip to body COM (003 Table 2: 2L = 0.8 m)."""
+        return 0.5 * self.hip_spacing_m
+
+    @property
+    def leg_length_m(self) -> float:
+        """Hip to ground at the home pose: l1 + 2 r_l (0.65 m, 003 Sec. 3.3)."""
+        return self.link1_length_m + 2.0 * self.c_leg_radius_m
+
+
+@params_dataclass
+class QuadrupedInitialState:
+    """Initial state, relative to the slope (003 Table 1, read as SYSTEMS.md 4.2).
+
+    Table 1 gives every angle 0: the home pose, body parallel to the slope, links 1
+    perpendicular to it, both C's standing on their mid-arc (psi = 0), body COM 0.40 m ahead of
+    and 0.65 m above the back toe (003 Sec. 3.3). Table 1's psi = -0.8722 is the start of the
+    stance sweep; with a rolling C it cannot hold at the same time as the home pose (the chord
+    is at psi from the ground normal), so the home pose wins (README "Initial state").
+
+    Attributes:
+        pitch_rad: theta, body pitch relative to the slope, + nose up.
+        back_hip_rad, front_hip_rad: theta1, theta3.
+        back_knee_rad, front_knee_rad: C-link rotation relative to link 1.
+        forward_speed_m_per_s: body velocity along the slope [C: velocities not given].
+        pitch_rate_rad_per_s: body pitch rate, + nose up [C]; a bound enters back stance
+            pitching up.
+        clearance_m: start this far above the slope (settles onto the legs).
+    """
+
+    pitch_rad: FiniteFloat = 0.0
+    back_hip_rad: FiniteFloat = 0.0
+    front_hip_rad: FiniteFloat = 0.0
+    back_knee_rad: FiniteFloat = 0.0
+    front_knee_rad: FiniteFloat = 0.0
+    forward_speed_m_per_s: FiniteFloat = 0.0
+    pitch_rate_rad_per_s: FiniteFloat = 0.0
+    clearance_m: NonNegativeFloat = 0.002
