@@ -17,6 +17,8 @@ from typing import Protocol, runtime_checkable
 import mujoco
 import numpy as np
 
+from biosim.config import params_dataclass
+
 
 @runtime_checkable
 class Controller(Protocol):
@@ -43,6 +45,18 @@ class ZeroController:
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         return self._zero
+
+
+@params_dataclass
+class NoGains:
+    """Settings of a controller that has none (the ``controller:`` section is just a name)."""
+
+
+def make_zero_controller(
+    cfg: NoGains, params: object, variant: str, model: mujoco.MjModel
+) -> ZeroController:
+    """``ControllerEntry.make`` of :class:`ZeroController`, for any system."""
+    return ZeroController()
 
 
 class RandomController:

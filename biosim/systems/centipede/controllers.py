@@ -39,7 +39,6 @@ from biosim.systems.centipede.params import (
     GaitConfig,
     InputLengthsConfig,
     InputStepConfig,
-    NoGains,
 )
 
 DATA = Path(__file__).parent / "data"
@@ -339,16 +338,6 @@ class InputStep:
         return self._on if data.time >= self.cfg.step_time_s - 1e-12 else self._off
 
 
-class Passive:
-    """No input: the free response of the network (and of the isolated elements)."""
-
-    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
-        self._zero = np.zeros(model.nu)
-
-    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        return self._zero
-
-
 def _need_limb(variant: str, what: str) -> None:
     if variant != "limb":
         from biosim.errors import ConfigError
@@ -374,9 +363,3 @@ def make_step(
     cfg: InputStepConfig, params: CentipedeParams, variant: str, model: mujoco.MjModel
 ) -> InputStep:
     return InputStep(cfg, params, model)
-
-
-def make_passive(
-    cfg: NoGains, params: CentipedeParams, variant: str, model: mujoco.MjModel
-) -> Passive:
-    return Passive()

@@ -225,8 +225,3 @@ class InputStepConfig:
     step_time_s: NonNegativeFloat = 0.1
     tension_a: NonNegativeFloat = 30.0
     tension_b: NonNegativeFloat = 0.0
-
-
-@params_dataclass
-class NoGains:
-    """The passive controller has no settings."""

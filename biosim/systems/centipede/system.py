@@ -11,6 +11,7 @@ import numpy as np
 
 from biosim.config import CameraConfig, SimConfig
 from biosim.core.checks import PaperCheck
+from biosim.core.controller import NoGains, make_zero_controller
 from biosim.core.plots import time_series_png
 from biosim.core.record import RunData, write_json
 from biosim.errors import ConfigError
@@ -24,7 +25,6 @@ from biosim.systems.centipede.params import (
     GaitConfig,
     InputLengthsConfig,
     InputStepConfig,
-    NoGains,
 )
 
 #: Gait tracking: RMS tip error over the cycles after the first, as a fraction of the limb
@@ -482,7 +482,7 @@ SYSTEM = SystemEntry(
         "input_step": ControllerEntry(
             InputStepConfig, controllers.make_step, "open-loop tension step (Fig. 11)"
         ),
-        "passive": ControllerEntry(NoGains, controllers.make_passive, "no input: free response"),
+        "passive": ControllerEntry(NoGains, make_zero_controller, "no input: free response"),
     },
     default_controller="input_step",
     sim_defaults=SimConfig(

@@ -7,9 +7,8 @@ import math
 import mujoco
 import numpy as np
 
-from biosim.core.controller import ZeroController
 from biosim.systems.link import names
-from biosim.systems.link.params import HingePDConfig, LinkParams, NoGains
+from biosim.systems.link.params import HingePDConfig, LinkParams
 
 
 class HingePD:
@@ -44,12 +43,6 @@ class HingePD:
 
     def telemetry(self) -> dict[str, float]:
         return {"hinge_angle_ref_rad": self._ref}
-
-
-def make_zero(
-    cfg: NoGains, params: LinkParams, variant: str, model: mujoco.MjModel
-) -> ZeroController:
-    return ZeroController()
 
 
 def make_pd(cfg: HingePDConfig, params: LinkParams, variant: str, model: mujoco.MjModel) -> HingePD:

@@ -107,8 +107,3 @@ class HingePDConfig:
     amplitude_deg: FiniteFloat = 30.0
     frequency_hz: NonNegativeFloat = 0.5
     gravity_compensation: Bool = True
-
-
-@params_dataclass
-class NoGains:
-    """The passive controller has no settings."""

@@ -11,13 +11,14 @@ import numpy as np
 
 from biosim.config import CameraConfig, SimConfig
 from biosim.core.checks import PaperCheck
+from biosim.core.controller import NoGains, make_zero_controller
 from biosim.core.plots import time_series_png
 from biosim.core.record import RunData
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.link import kinematics, names
 from biosim.systems.link.builder import VARIANTS, build
-from biosim.systems.link.controllers import make_pd, make_zero
-from biosim.systems.link.params import HingePDConfig, LinkInitialState, LinkParams, NoGains
+from biosim.systems.link.controllers import make_pd
+from biosim.systems.link.params import HingePDConfig, LinkInitialState, LinkParams
 
 # Relative energy drift allowed for the undamped, unforced link (RK4, dt = 1e-4 s). The
 # soft length coupling is the only non-conservative element; measured drift is ~2e-9.
@@ -244,7 +245,7 @@ SYSTEM = SystemEntry(
     build=build,
     initialize=initialize,
     controllers={
-        "zero": ControllerEntry(NoGains, make_zero, "M = 0: the free swing of the paper"),
+        "zero": ControllerEntry(NoGains, make_zero_controller, "M = 0: the free swing"),
         "hinge_pd": ControllerEntry(HingePDConfig, make_pd, "PD servo of M to a sinusoid"),
     },
     default_controller="zero",
