@@ -7,7 +7,6 @@ import sys
 import time as _time
 
 import mujoco
-import numpy as np
 from tqdm import tqdm
 
 from biosim.config import SimConfig
@@ -77,9 +76,9 @@ def simulate(
 
     Each period: the controller sets ``ctrl`` from the current state, the state and ctrl are
     recorded, then ``mj_step`` runs ``sim.n_substeps`` physics steps. A final sample records the
-    end state. The loop stops early, keeping what was recorded, on a MuJoCo warning or a
-    non-finite state/control; MuJoCo resets ``data`` on bad accelerations, so the last
-    recorded sample is the last finite state.
+    end state. The loop stops early, keeping what was recorded, on any MuJoCo warning (which
+    covers NaN/Inf/huge ctrl, qpos, qvel and qacc); MuJoCo resets ``data`` on bad
+    accelerations, so the last recorded sample is the last finite state.
 
     Args:
         model, data: compiled model and its data, initial state set and ``mj_forward`` done.
@@ -114,16 +113,12 @@ def simulate(
             ctrl = controller(model, data)
             if model.nu:
                 ctrl_view[:] = ctrl
-                if not np.isfinite(ctrl_view).all():
-                    diverged = _diverged(recorder, data, "controller returned non-finite ctrl")
-                    break
             recorder.sample(data, telemetry)
             mujoco.mj_step(model, data, n_sub)
+            # MuJoCo itself checks ctrl, qpos, qvel and qacc for NaN/Inf/huge values on every
+            # step (mjWARN_BADCTRL/BADQPOS/BADQVEL/BADQACC), so its counters are the guard.
             if warnings.number.any():
                 diverged = _diverged(recorder, data, describe_warnings(model, data))
-                break
-            if not np.isfinite(data.qpos).all() or not np.isfinite(data.qvel).all():
-                diverged = _diverged(recorder, data, "non-finite qpos/qvel")
                 break
             if (i + 1) % chunk == 0:
                 bar.update(chunk)

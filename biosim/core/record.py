@@ -25,19 +25,36 @@ import numpy as np
 
 RAW_FIELDS = ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied")
 
+# mj_getState concatenates components in the order of their mjtState bits.
+_STATE_PARTS = (
+    ("time", mujoco.mjtState.mjSTATE_TIME),
+    ("qpos", mujoco.mjtState.mjSTATE_QPOS),
+    ("qvel", mujoco.mjtState.mjSTATE_QVEL),
+    ("act", mujoco.mjtState.mjSTATE_ACT),
+    ("ctrl", mujoco.mjtState.mjSTATE_CTRL),
+    ("qfrc_applied", mujoco.mjtState.mjSTATE_QFRC_APPLIED),
+)
+STATE_SPEC = int(sum(int(bit) for _, bit in _STATE_PARTS))
+
 
 class Recorder:
-    """Fixed-size buffers for ``n_samples`` states of ``model``."""
+    """Fixed-size buffer for ``n_samples`` states of ``model``.
+
+    One row per sample holds time, qpos, qvel, act, ctrl and qfrc_applied, copied by a single
+    ``mj_getState`` call so recording costs about a microsecond per sample.
+    """
 
     def __init__(self, model: mujoco.MjModel, n_samples: int) -> None:
         self.capacity = n_samples
         self.n = 0
-        self.time = np.zeros(n_samples)
-        self.qpos = np.zeros((n_samples, model.nq))
-        self.qvel = np.zeros((n_samples, model.nv))
-        self.act = np.zeros((n_samples, model.na))
-        self.ctrl = np.zeros((n_samples, model.nu))
-        self.qfrc_applied = np.zeros((n_samples, model.nv))
+        self._model = model
+        self.state = np.zeros((n_samples, mujoco.mj_stateSize(model, STATE_SPEC)))
+        self._slices: dict[str, slice] = {}
+        start = 0
+        for name, bit in _STATE_PARTS:
+            size = mujoco.mj_stateSize(model, int(bit))
+            self._slices[name] = slice(start, start + size)
+            start += size
         self.telemetry: dict[str, np.ndarray] = {}
         self._last_telemetry: Mapping[str, Any] | None = None
 
@@ -51,12 +68,7 @@ class Recorder:
         i = self.n
         if i >= self.capacity:
             raise IndexError("recorder is full")
-        self.time[i] = data.time
-        self.qpos[i] = data.qpos
-        self.qvel[i] = data.qvel
-        self.act[i] = data.act
-        self.ctrl[i] = data.ctrl
-        self.qfrc_applied[i] = data.qfrc_applied
+        mujoco.mj_getState(self._model, data, self.state[i], STATE_SPEC)
         if telemetry is not None:
             # The final sample reuses the last telemetry: calling the controller's state
             # again without a control step would be a different quantity.
@@ -69,15 +81,21 @@ class Recorder:
                 buf[i] = v
         self.n = i + 1
 
+    def field(self, name: str) -> np.ndarray:
+        """Recorded rows of one raw field (a view)."""
+        col = self.state[: self.n, self._slices[name]]
+        return col[:, 0] if name == "time" else col
+
     def last_state(self) -> tuple[float, np.ndarray, np.ndarray] | None:
         if self.n == 0:
             return None
         j = self.n - 1
-        return float(self.time[j]), self.qpos[j].copy(), self.qvel[j].copy()
+        row = self.state[j]
+        return float(row[0]), row[self._slices["qpos"]].copy(), row[self._slices["qvel"]].copy()
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded rows as arrays (copies), telemetry keys prefixed ``telemetry/``."""
-        out = {f: getattr(self, f)[: self.n].copy() for f in RAW_FIELDS}
+        out = {f: np.ascontiguousarray(self.field(f)) for f in RAW_FIELDS}
         for k, v in self.telemetry.items():
             out[f"telemetry/{k}"] = v[: self.n].copy()
         return out
