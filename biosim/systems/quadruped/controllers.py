@@ -7,7 +7,8 @@ contact and leg state, never from a clock:
   steps (or its psi passes ``lift_off_psi_rad``, the Table 2 sweep end, which forces lift-off);
 * flight -> next stance at the touchdown of the other pair.
 
-Per leg role (every torque clipped to the +-40 N m per leg motor limits, SYSTEMS.md 4.6):
+Per leg role (every torque clipped to the per-leg motor limits of the params, hip +-80 and
+knee +-100 N m by default, sized in :class:`QuadrupedParams`):
 
 * stance: the hip servoes body pitch (the stance hip is the only pitch actuator, as in
   Raibert's bound) and adds a backward-sweep thrust that grows with the speed deficit; the
@@ -73,13 +74,13 @@ class StanceGains:
     """
 
     pitch_ref_rad: FiniteFloat = 0.0
-    pitch_kp_n_m_per_rad: NonNegativeFloat = 10.0
+    pitch_kp_n_m_per_rad: NonNegativeFloat = 10.2
     pitch_kd_n_m_s_per_rad: NonNegativeFloat = 2.1
     hip_thrust_n_m: FiniteFloat = 10.85
     hip_thrust_per_speed_n_m_s_per_m: NonNegativeFloat = 10.1
-    knee_kp_n_m_per_rad: NonNegativeFloat = 64.0
+    knee_kp_n_m_per_rad: NonNegativeFloat = 59.0
     knee_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
-    extend_c_angle_rad: FiniteFloat = -0.1
+    extend_c_angle_rad: FiniteFloat = -0.06
     appendage_compression: PositiveFloat = 1.0
     appendage_extension: PositiveFloat = 1.88
 
@@ -91,9 +92,16 @@ class SwingGains:
     Attributes:
         hip_kp_n_m_per_rad, hip_kd_n_m_s_per_rad, knee_kp_n_m_per_rad, knee_kd_n_m_s_per_rad.
         touchdown_c_angle_rad: C angle to the slope normal of the landing pair (+: foot ahead
-            of the knee, so the stance knee has a stroke to extend through).
+            of the knee, so the stance knee has a stroke to extend through). The chord is an
+            inscribed angle, so a C angle a lands at psi ~ -a / 2 (shifted by the body and link
+            angles at landing): 1.37 rad lands at psi -0.61 (front) / -0.70 (back), toward the
+            thesis's -0.8722 (Table 2), where 0.89 rad landed at -0.44 / -0.57; the longer cam
+            stroke (1.37 -> -0.06 rad of C rotation) lengthens the stance from ~0.05 to ~0.07 s
+            and the psi sweep from 0.14 to 0.27 rad (README).
         retract_c_angle_rad: C angle of the pair that just lifted off (shortens the leg by
-            r (1 - cos)).
+            r (1 - cos)); kept above the touchdown angle so that the leg swinging forward
+            clears the slope while the other pair is in stance, and turns down to its
+            touchdown angle only in the flight before its own landing.
         appendage: appendage factor in the air.
     """
 
@@ -101,8 +109,8 @@ class SwingGains:
     hip_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
     knee_kp_n_m_per_rad: NonNegativeFloat = 100.0
     knee_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
-    touchdown_c_angle_rad: FiniteFloat = 0.89
-    retract_c_angle_rad: FiniteFloat = 1.15
+    touchdown_c_angle_rad: FiniteFloat = 1.37
+    retract_c_angle_rad: FiniteFloat = 1.51
     appendage: PositiveFloat = 1.0
 
 
@@ -120,18 +128,24 @@ class BoundConfig:
         back, front: stance gains of the two pairs.
         swing: gains in the air.
 
-    The defaults were picked by a bounded random search over 10 s runs for robustness (no
-    fall under +-3 % perturbations of every gain), see the system README.
+    Defaults: the touchdown C angle and the knee limit were set from the cam geometry and the
+    motor sizing (SwingGains, QuadrupedParams); the rest were then picked by bounded random
+    searches over 10 s runs, ranked by the *worst* distance under +-5 % perturbations of the
+    gains, not by the nominal distance (README "Robustness"). v_des = 2.04 m/s sits above the
+    ~1.5-1.7 m/s the bound settles to, so the placement keeps asking for a little more speed;
+    the achieved speed is set by the thrust the stance knee and hip can deliver.
     """
 
-    target_speed_m_per_s: FiniteFloat = 1.86
-    speed_gain_s: NonNegativeFloat = 0.048
+    target_speed_m_per_s: FiniteFloat = 2.04
+    speed_gain_s: NonNegativeFloat = 0.052
     lift_off_psi_rad: PositiveFloat = PSI_RANGE_RAD
     max_touchdown_angle_rad: PositiveFloat = 0.6
     stance_time_init_s: PositiveFloat = 0.15
     debounce_steps: PositiveInt = 3
     back: StanceGains = StanceGains()
-    front: StanceGains = StanceGains()
+    front: StanceGains = StanceGains(
+        pitch_kp_n_m_per_rad=12.7, knee_kp_n_m_per_rad=58.0, extend_c_angle_rad=-0.08
+    )
     swing: SwingGains = SwingGains()
 
 

@@ -59,7 +59,18 @@ class QuadrupedParams:
         chord_damping_n_s_per_m: viscous damping of one physical leg's chord (zeta ~ 0.1,
             SYSTEMS.md 4.6) [C].
         joint_damping_n_m_s_per_rad: hip and knee damping per physical leg (SYSTEMS.md 4.6).
-        hip_torque_max_n_m, knee_torque_max_n_m: motor limits per physical leg (SYSTEMS.md 4.6).
+        hip_torque_max_n_m, knee_torque_max_n_m: motor limits per physical leg [C: the thesis
+            gives none; SYSTEMS.md 4.6 suggests +-40 N m]. Sized from the load the bound puts
+            on the knee: a pair carries the body only during its own ~0.07 s stance of a
+            ~0.35 s stride, so a back leg sees ~370 N on average in stance and ~750 N at the
+            90th percentile (measured, planar); the C standing at psi takes that load on the
+            lever r_l sin(2 |psi|) (the horizontal knee-to-contact offset of the chord
+            2 r_l cos psi), 0.16 m at the landing psi of about -0.7 rad, i.e. ~60 N m for the
+            mean and ~120 N m for the peak load. The knee gets 100 N m; the stance hip, which
+            only servoes pitch and adds the sweep thrust, 80 N m (it peaks at 45-55 N m). With
+            +-40 N m the knee saturates for 91 % of back stance and the bound does not exceed
+            ~8.7 m in 10 s (README). ~100 N m peak at the joint is the class of motor that
+            quadrupeds of this mass carry.
         contact_timeconst_s: solref time constant of the ground contact (SYSTEMS.md 4.6).
         gravity_m_per_s2: g.
     """
@@ -93,8 +104,8 @@ class QuadrupedParams:
     chord_travel_m: PositiveFloat = 0.12
     chord_damping_n_s_per_m: NonNegativeFloat = 44.0
     joint_damping_n_m_s_per_rad: NonNegativeFloat = 0.05
-    hip_torque_max_n_m: PositiveFloat = 40.0
-    knee_torque_max_n_m: PositiveFloat = 40.0
+    hip_torque_max_n_m: PositiveFloat = 80.0
+    knee_torque_max_n_m: PositiveFloat = 100.0
     contact_timeconst_s: PositiveFloat = 0.01
     gravity_m_per_s2: PositiveFloat = 9.81
 

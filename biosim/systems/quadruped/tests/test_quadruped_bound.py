@@ -97,25 +97,19 @@ def test_stiffness_used_follows_law_and_appendage(variant: str) -> None:
     assert k_eff.min() > 0
 
 
-# Known shortfall, measured with the default gains: planar 7.07 m, spatial 8.24 m in 10 s
-# (configs/quadruped_bound*.yaml). strict: the marker must go once the gate is reached.
-DISTANCE_SHORTFALL = (
-    "bound reaches planar 7.07 m / spatial 8.24 m in 10 s up 0.1 rad, below the 12 m floor "
-    "(003 Sec. 3.3: 15 m); see README 'Known differences'"
-)
-
-
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=DISTANCE_SHORTFALL)
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_distance_up_the_incline(variant: str) -> None:
-    """003 Sec. 3.3: about 15 m in 10 s; the issue's hard floor is 12 m along the slope."""
+    """003 Sec. 3.3: about 15 m in 10 s; the issue's hard floor is 12 m along the slope.
+
+    Measured with the default gains: planar 15.6 m, spatial 15.0 m (README "Measured").
+    """
     run = _run(variant).run
     assert system.distance_along_slope(run) >= DISTANCE_FLOOR_M
 
 
 # Closed loop, not open-loop luck: from 0.5 and 2.0 m/s starts the speed regulator brings the
-# bound to the same speed band (measured: 0.87 and 0.79 m/s over the last 4 s).
+# bound to the same speed band (measured: 1.68 and 1.63 m/s over the last 4 s).
 SPEED_BAND_TOL_M_PER_S = 0.3
 
 
