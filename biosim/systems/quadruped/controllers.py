@@ -199,6 +199,8 @@ class BoundingController:
         self._hip_max = p.hip_torque_max_n_m
         self._knee_max = p.knee_torque_max_n_m
         self._dt = model.opt.timestep
+        self._group_legs = [np.flatnonzero(self.group == g) for g in (0, 1)]
+        self._vel6 = np.zeros(6)
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         self._ctrl = np.zeros(model.nu)
@@ -216,12 +218,15 @@ class BoundingController:
     # -- observation -------------------------------------------------------------------
     def _contacts(self, data: mujoco.MjData) -> np.ndarray:
         out = np.zeros(2, dtype=bool)
-        for k in range(data.ncon):
-            c = data.contact[k]
-            g1, g2 = c.geom1, c.geom2
-            other = g2 if g1 == self._floor else (g1 if g2 == self._floor else -1)
-            if other >= 0 and self._geom_group[other] >= 0:
-                out[self._geom_group[other]] = True
+        if data.ncon == 0:
+            return out
+        # One array read instead of a Python loop over contact structs (the controller runs
+        # every physics step).
+        pairs = data.contact.geom[: data.ncon]
+        other = np.where(pairs[:, 0] == self._floor, pairs[:, 1], pairs[:, 0])
+        on_floor = (pairs == self._floor).any(axis=1)
+        groups = self._geom_group[other[on_floor]]
+        out[groups[groups >= 0]] = True
         return out
 
     def _body_state(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float, float]:
@@ -230,7 +235,7 @@ class BoundingController:
         pitch_abs = math.atan2(R[2, 0], R[0, 0])
         # world angular velocity about -y of the trunk (cvel is (rot, lin) at the subtree COM)
         rate = -float(data.cvel[self._trunk][1])
-        vel = np.zeros(6)
+        vel = self._vel6
         mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, self._trunk, vel, 0)
         v = float(vel[3:] @ self.tangent)
         return pitch_abs - self.params.incline_rad, rate, v
@@ -242,14 +247,15 @@ class BoundingController:
         theta, theta_rate, v = self._body_state(model, data)
         self._speed = v
         for i in range(len(self.legs)):
-            self._psi[i] = kinematics.contact_geometry(
+            self._psi[i] = kinematics.contact_psi(
                 data.site_xpos[self._rim[i]],
                 data.site_xpos[self._centre[i]],
                 p.c_leg_radius_m,
                 self.normal,
                 self.tangent,
-            )[0]
-        psi_group = np.array([self._psi[self.group == g].mean() for g in (0, 1)])
+            )
+        psi = self._psi.tolist()  # plain floats: np.mean on 1-2 elements costs more than the math
+        psi_group = np.array([sum(psi[j] for j in idx) / len(idx) for idx in self._group_legs])
         self._update_phase(data, contact, psi_group)
 
         stance = _STANCE_OF.get(self.phase)
@@ -259,7 +265,7 @@ class BoundingController:
         knee_q, knee_v = data.qpos[self._knee_q], data.qvel[self._knee_v]
         s_v = data.qvel[self._s_v]
         # Raibert foot placement: foot x_f ahead of the hip along the slope at touchdown.
-        t_s = float(self._stance_time.mean())
+        t_s = (float(self._stance_time[0]) + float(self._stance_time[1])) / 2.0
         x_f = v * t_s / 2.0 + cfg.speed_gain_s * (v - cfg.target_speed_m_per_s)
         r, l1 = p.c_leg_radius_m, p.link1_length_m
         alpha_td = sw.touchdown_c_angle_rad

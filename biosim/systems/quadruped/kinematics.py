@@ -110,6 +110,14 @@ def contact_geometry(
     return psi, float(np.linalg.norm(kp)), p
 
 
+def contact_psi(
+    knee: np.ndarray, centre: np.ndarray, radius: float, normal: np.ndarray, tangent: np.ndarray
+) -> float:
+    """psi of :func:`contact_geometry` alone (the controller's per-step quantity)."""
+    kp = knee - (centre - radius * normal)
+    return math.atan2(float(kp @ tangent), float(kp @ normal))
+
+
 def slope_frame(incline_rad: float) -> tuple[np.ndarray, np.ndarray]:
     """(normal, tangent) of the slope: the +x direction tilted up by the incline."""
     c, s = math.cos(incline_rad), math.sin(incline_rad)
