@@ -7,7 +7,6 @@ configs/ and models/ live.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
@@ -16,11 +15,11 @@ from biosim._gl import ensure_headless_gl
 
 ensure_headless_gl()
 
-import mujoco  # noqa: E402
+from biosim.core.loop import route_mujoco_warnings_to_stderr  # noqa: E402
 
 REPO = Path(__file__).resolve().parent
 
-mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
+route_mujoco_warnings_to_stderr()
 
 
 @pytest.fixture(autouse=True)

@@ -56,7 +56,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     from biosim.errors import BiosimError
 
     args = _parser().parse_args(argv)
-    _route_mujoco_warnings()
+    from biosim.core.loop import route_mujoco_warnings_to_stderr
+
+    route_mujoco_warnings_to_stderr()
     try:
         if args.command == "run":
             return _run(args)
@@ -69,17 +71,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("biosim: interrupted; no run directory was written", file=sys.stderr)
         return 130
-
-
-def _route_mujoco_warnings() -> None:
-    """Print MuJoCo's warnings on stderr instead of appending them to ./MUJOCO_LOG.TXT.
-
-    The loop's guard turns every warning into a divergence diagnostic of its own; this only
-    keeps MuJoCo from writing log files into whatever folder the user ran from.
-    """
-    import mujoco
-
-    mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -18,6 +18,7 @@ Validation is pydantic's (strict per field, unknown keys rejected). Every proble
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import hashlib
@@ -296,8 +297,6 @@ def read_yaml_file(path: str | Path) -> dict[str, Any]:
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
     """Apply ``--set a.b=c`` overrides; values are parsed as YAML (``1e-3`` is a float)."""
-    import copy
-
     out = copy.deepcopy(data)
     for item in overrides:
         if "=" not in item:
@@ -322,7 +321,7 @@ def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str,
     return out
 
 
-def _merge(defaults: Mapping[str, Any], given: Any, key: str) -> Any:
+def _merge(defaults: Mapping[str, Any], given: Any) -> Any:
     if given is None:
         return dict(defaults)
     if not isinstance(given, Mapping):
@@ -360,9 +359,8 @@ def resolve(data: Mapping[str, Any], source: str = "") -> ExperimentConfig:
         raise ConfigError("controller.name", ctrl_name, "one of " + ", ".join(entry.controllers))
     controller = validate(entry.controllers[ctrl_name].config_cls, ctrl_data, "controller")
 
-    sim = validate(SimConfig, _merge(_plain(entry.sim_defaults), data.get("sim"), "sim"), "sim")
-    out_data = _merge({}, data.get("output"), "output")
-    output = validate(OutputConfig, out_data, "output")
+    sim = validate(SimConfig, _merge(_plain(entry.sim_defaults), data.get("sim")), "sim")
+    output = validate(OutputConfig, data.get("output"), "output")
     cfg = ExperimentConfig(
         system=system,
         variant=variant,

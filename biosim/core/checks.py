@@ -72,7 +72,7 @@ class PaperCheck:
         return self._row(ref, sim, passed, "")
 
     def _row(self, ref: float, sim: float, passed: bool, note: str) -> dict[str, Any]:
-        err = (sim - ref) / ref if ref not in (0.0,) and math.isfinite(ref) else math.nan
+        err = (sim - ref) / ref if ref != 0.0 and math.isfinite(ref) else math.nan
         return {
             "name": self.name,
             "source": self.source,

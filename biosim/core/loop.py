@@ -34,6 +34,15 @@ class LoopOutcome:
     wall_time_s: float
 
 
+def route_mujoco_warnings_to_stderr() -> None:
+    """Print MuJoCo's warnings on stderr instead of appending them to ./MUJOCO_LOG.TXT.
+
+    The loop's guard turns every warning into a divergence diagnostic of its own; this only
+    keeps MuJoCo from writing log files into whatever folder the user ran from.
+    """
+    mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
+
+
 def apply_sim_options(spec: mujoco.MjSpec, sim: SimConfig) -> None:
     """Write the config's timestep and integrator into a spec before compiling."""
     spec.option.timestep = sim.timestep_s

@@ -84,7 +84,6 @@ def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:
     import mediapy
 
     mediapy.set_ffmpeg(imageio_ffmpeg.get_ffmpeg_exe())
-    n = 0
     first = next(frames, None)
     if first is None:
         return 0

@@ -80,19 +80,28 @@ def energy_drift(run: RunData) -> float:
     return float((e.max() - e.min()) / max(run.signal("kinetic_energy_j").max(), 1e-300))
 
 
+def _final_length_change(run: RunData) -> float:
+    """Mean l - l0 over the last 10 % of the run (the settled stretch)."""
+    tail = run.time >= 0.9 * run.time[-1]
+    return float((run.signal("link_length_m")[tail] - run.params.rest_length_m).mean())
+
+
+def _com_ratio_error(run: RunData) -> float:
+    return float(np.abs(run.signal("com_ratio") - run.params.com_ratio).max())
+
+
 def metrics(run: RunData) -> dict[str, float]:
     theta = _hinge(run)
     length = run.signal("link_length_m")
     l0 = run.params.rest_length_m
-    tail = run.time >= 0.9 * run.time[-1]
     return {
         "period_s": kinematics.oscillation_period(run.time, theta),
         "amplitude_deg": float(np.degrees(np.abs(theta).max())),
         "length_change_min_m": float((length - l0).min()),
         "length_change_max_m": float((length - l0).max()),
-        "length_change_final_m": float((length[tail] - l0).mean()),
+        "length_change_final_m": _final_length_change(run),
         "peak_length_rate_m_per_s": float(np.abs(run.signal("length_rate_m_per_s")).max()),
-        "com_ratio_max_error": float(np.abs(run.signal("com_ratio") - run.params.com_ratio).max()),
+        "com_ratio_max_error": _com_ratio_error(run),
         "energy_drift_relative": energy_drift(run),
     }
 
@@ -119,10 +128,6 @@ def _is_uniform_rod(p: LinkParams) -> bool:
     return abs(p.com_ratio - 0.5) < 1e-12 and math.isclose(
         p.inertia_com_kg_m2, p.mass_kg * p.rest_length_m**2 / 12, rel_tol=1e-9
     )
-
-
-def _final_length_change(run: RunData) -> float:
-    return metrics(run)["length_change_final_m"]
 
 
 PAPER_CHECKS = (
@@ -212,7 +217,7 @@ PAPER_CHECKS = (
         tolerance=1e-3,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=lambda run: metrics(run)["com_ratio_max_error"] / run.params.com_ratio,
+        measure=lambda run: _com_ratio_error(run) / run.params.com_ratio,
         applies=lambda cfg: cfg.variant == "deformable",
     ),
 )
