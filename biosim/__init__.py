@@ -8,14 +8,14 @@ Public API::
 """
 
 from biosim._gl import ensure_headless_gl
+from biosim._version import __version__
 
 ensure_headless_gl()
 
-from biosim.config import ExperimentConfig, load_config  # noqa: E402
+from biosim.config import load_config  # noqa: E402
+from biosim.core.schema import ExperimentConfig  # noqa: E402
 from biosim.registry import SYSTEMS  # noqa: E402
 from biosim.runner import RunResult, build_model, run_experiment  # noqa: E402
-
-__version__ = "0.1.0"
 
 __all__ = [
     "SYSTEMS",

@@ -127,7 +127,7 @@ def _build(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from biosim.config import parse_yaml
+    from biosim.core.schema import parse_yaml
     from biosim.registry import SYSTEMS
 
     users: dict[tuple[str, str], list[str]] = {}

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 
-from biosim.core.loop import apply_sim_options
-from biosim.core.spec_utils import compile_spec
+from biosim.core.spec_utils import apply_sim_options, compile_spec
 from biosim.registry import SYSTEMS
 
 

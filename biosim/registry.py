@@ -18,10 +18,11 @@ if TYPE_CHECKING:
     import mujoco
     import numpy as np
 
-    from biosim.config import CameraConfig, ExperimentConfig, SimConfig
     from biosim.core.checks import PaperCheck
+    from biosim.core.contact import ContactGroups
     from biosim.core.controller import Controller
     from biosim.core.record import RunData
+    from biosim.core.schema import CameraConfig, ExperimentConfig, SimConfig
 
 SignalFn = Callable[["mujoco.MjModel", "mujoco.MjData"], "np.ndarray | float"]
 
@@ -41,7 +42,7 @@ class ControllerEntry:
     summary: str = ""
 
 
-def _no_signals(model: mujoco.MjModel, params: Any) -> dict[str, SignalFn]:
+def _no_signals(model: mujoco.MjModel, params: Any, variant: str) -> dict[str, SignalFn]:
     return {}
 
 
@@ -59,7 +60,7 @@ class SystemEntry:
 
     Attributes:
         name: registry key (``link``, ``centipede`` ...).
-        summary: one line, with the paper file it implements.
+        summary: one line, with the citation key (docs/papers.md) of the paper it implements.
         params_cls: frozen dataclass of model parameters (defaults cite the paper).
         initial_cls: frozen dataclass of the initial state.
         variants: variant names; the first is the default.
@@ -69,13 +70,16 @@ class SystemEntry:
         default_controller: the one used when the config names none.
         sim_defaults: the system's default rates and integrator.
         camera: default video camera.
-        signals: ``signals(model, params) -> {name: fn(model, data)}``; evaluated after the
-            run on every recorded state (replayed through ``mj_forward``).
+        signals: ``signals(model, params, variant) -> {name: fn(model, data)}``; evaluated
+            after the run on every recorded state (replayed through ``mj_forward``).
         metrics: ``metrics(run) -> dict`` of scalar results for ``metrics.json``.
-        paper_checks: the paper's checkable claims.
+        paper_checks: the paper's checkable claims; they receive the computed ``metrics``.
         plots: optional ``plots(run, out_dir)`` writing PNG files.
         check_config: optional cross-field validation raising ``ConfigError``.
         extras: optional ``extras(run, out_dir)`` writing extra data files.
+        contact_groups: optional ``contact_groups(params, variant) -> ContactGroups``; when
+            given, every run records ground-reaction force and moment, COP, ZMP and stance
+            per group (:mod:`biosim.core.contact`).
     """
 
     name: str
@@ -89,12 +93,13 @@ class SystemEntry:
     default_controller: str
     sim_defaults: SimConfig
     camera: CameraConfig
-    signals: Callable[[mujoco.MjModel, Any], Mapping[str, SignalFn]] = _no_signals
+    signals: Callable[[mujoco.MjModel, Any, str], Mapping[str, SignalFn]] = _no_signals
     metrics: Callable[[RunData], Mapping[str, Any]] = _no_metrics
     paper_checks: tuple[PaperCheck, ...] = ()
     plots: Callable[[RunData, Any], None] | None = None
     check_config: Callable[[ExperimentConfig], None] = _no_check
     extras: Callable[[RunData, Any], None] | None = None
+    contact_groups: Callable[[Any, str], ContactGroups] | None = None
 
 
 # name -> "module:attribute"; import happens on first lookup.

@@ -20,10 +20,11 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biosim.config import ExperimentConfig
+from biosim.core import contact
 from biosim.core.checks import evaluate_checks
 from biosim.core.controller import Controller
-from biosim.core.loop import apply_sim_options, simulate
+from biosim.core.inverse import PrescribedMotion
+from biosim.core.loop import simulate
 from biosim.core.record import (
     Recorder,
     RunData,
@@ -33,8 +34,9 @@ from biosim.core.record import (
     write_json,
     write_npz,
 )
-from biosim.core.spec_utils import compile_spec
-from biosim.errors import ConfigError, SimulationDiverged
+from biosim.core.schema import ExperimentConfig
+from biosim.core.spec_utils import apply_sim_options, compile_spec
+from biosim.errors import BuildError, ConfigError, SimulationDiverged
 from biosim.registry import SYSTEMS, SystemEntry
 
 
@@ -71,6 +73,20 @@ def build_model(cfg: ExperimentConfig) -> tuple[str, mujoco.MjModel]:
     compile_spec(spec)  # compiler errors point at the builder's .info strings
     xml = spec.to_xml()
     return xml, mujoco.MjModel.from_xml_string(xml)
+
+
+def system_signals(entry: SystemEntry, model: mujoco.MjModel, cfg: ExperimentConfig) -> dict:
+    """The system's own derived signals plus, where it declares contact groups, GRF/COP/ZMP."""
+    out = dict(entry.signals(model, cfg.params, cfg.variant))
+    if entry.contact_groups is not None:
+        groups = entry.contact_groups(cfg.params, cfg.variant)
+        for name, fn in contact.signals(model, groups).items():
+            if name in out:
+                raise BuildError(
+                    f"{cfg.system}: signal {name!r} is both a system and a contact signal"
+                )
+            out[name] = fn
+    return out
 
 
 def prepare(
@@ -132,11 +148,15 @@ def run_experiment(
     t_start = _time.perf_counter()
     xml, model = build_model(cfg)
     data, controller, _ = prepare(cfg, model)
-    recorder = Recorder(model, cfg.sim.n_control_steps + 1)
+    prescribed = isinstance(controller, PrescribedMotion)
+    recorder = Recorder(model, cfg.sim.n_control_steps + 1, record_qacc=prescribed)
     outcome = simulate(model, data, controller, cfg.sim, recorder, progress=progress)
 
     arrays = recorder.arrays()
-    arrays.update(derive(model, arrays, entry.signals(model, cfg.params)))
+    arrays.update(derive(model, arrays, system_signals(entry, model, cfg)))
+    groups = entry.contact_groups(cfg.params, cfg.variant) if entry.contact_groups else None
+    if groups is not None:
+        arrays.update(contact.stance_signals(arrays, groups))
     run = RunData(
         config=cfg,
         params=cfg.params,
@@ -200,7 +220,7 @@ def _metrics(entry: SystemEntry, run: RunData, outcome: Any) -> dict[str, Any]:
         if run.status == "ok":
             raise
         out["results"] = {"error": f"metrics not computable on partial data: {exc}"}
-    out["paper_checks"] = evaluate_checks(entry.paper_checks, run)
+    out["paper_checks"] = evaluate_checks(entry.paper_checks, run, out["results"])
     gates = [c for c in out["paper_checks"] if c["kind"] == "gate"]
     out["gates_passed"] = all(c["passed"] for c in gates)
     return out
@@ -240,11 +260,11 @@ def _provenance(cfg: ExperimentConfig, outcome: Any, wall_s: float, n_frames: in
 
     import scipy
 
-    import biosim
+    from biosim._version import __version__
 
     phys = outcome.n_control_steps * cfg.sim.n_substeps
     return {
-        "biosim": biosim.__version__,
+        "biosim": __version__,
         "mujoco": mujoco.__version__,
         "numpy": np.__version__,
         "scipy": scipy.__version__,

@@ -1,4 +1,4 @@
-# Definition 2 / Table 2 of 000_4615f409040da4ed.txt: the five isolated muscle elements
+# Definition 2 / Table 2 of [centipede]: the five isolated muscle elements
 # (segment mass m_i, damping C_i, K* = C_i^2/4m_i) released from W = 2 mm at l' = lambda W.
 system: centipede
 variant: elements

@@ -1,5 +1,5 @@
 # Centipede limb tracking the closed 9-point gait loop with the paper's recursive pipeline
-# (000_4615f409040da4ed.txt Sec. 5, Figs. 13-14): IK -> fork -> forces on lev.tr.a/b only.
+# ([centipede] Sec. 5, Figs. 13-14): IK -> fork -> forces on lev.tr.a/b only.
 # The 9 points are generated inside the 2-input reachable set (data/gait_loop_points.csv).
 # Muscles only pull (tension >= 0), so a cycle takes 8 s: the over-damped passive network
 # returns the limb slowly (README "Pull-only"). Two cycles; the checks use the second.

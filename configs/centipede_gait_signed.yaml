@@ -1,4 +1,4 @@
-# The gait loop with the paper's signed force law (000 Sec. 5.2: f = m l'' acts both ways),
+# The gait loop with the paper's signed force law ([centipede] Sec. 5.2: f = m l'' acts both ways),
 # i.e. input "muscles" that can push as well as pull. That tracks a 2 s cycle; real muscles
 # cannot push (see centipede_gait.yaml and README "Pull-only"). Three 2 s cycles.
 system: centipede

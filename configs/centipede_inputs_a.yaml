@@ -1,4 +1,4 @@
-# Fig. 9 of 000_4615f409040da4ed.txt: lev.tr.a moves much more than lev.tr.b (6:1).
+# Fig. 9 of [centipede]: lev.tr.a moves much more than lev.tr.b (6:1).
 # Pull-only inputs: one 16 s shortening-lengthening cycle (the passive network returns the
 # limb slowly, README "Pull-only"; the paper gives no time scale for these runs).
 system: centipede

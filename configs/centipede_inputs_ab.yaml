@@ -1,4 +1,4 @@
-# Fig. 10 of 000_4615f409040da4ed.txt: both input muscles move by similar amounts.
+# Fig. 10 of [centipede]: both input muscles move by similar amounts.
 # Pull-only inputs: one 16 s shortening-lengthening cycle (the passive network returns the
 # limb slowly, README "Pull-only"; the paper gives no time scale for these runs).
 system: centipede

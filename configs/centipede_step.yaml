@@ -1,4 +1,4 @@
-# Fig. 11 of 000_4615f409040da4ed.txt: a tension step on lev.tr.a alone; the passive network
+# Fig. 11 of [centipede]: a tension step on lev.tr.a alone; the passive network
 # answers without overshoot (over-damped, Definition 2). 15 s: the slow root is ~0.33 /s.
 system: centipede
 variant: limb

@@ -1,4 +1,4 @@
-# Static check: the link hangs along gravity and settles at dl = n m g / k (001 Eq. 18).
+# Static check: the link hangs along gravity and settles at dl = n m g / k ([exo12] Eq. 18).
 system: link
 variant: deformable
 seed: 0

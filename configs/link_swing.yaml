@@ -1,5 +1,5 @@
-# Variable-length link swinging on a fixed pole (001_887539c6ddafb82a.txt, Sec. II.B).
-# Support-thigh parameters (SYSTEMS.md 2.6), released from 60 deg with M = 0.
+# Variable-length link swinging on a fixed pole ([exo12] Sec. II.B).
+# Support-thigh parameters (choices; see biosim/systems/link/README.md), released from 60 deg with M = 0.
 system: link
 variant: deformable
 seed: 0

@@ -1,5 +1,5 @@
-# C-leg quadruped bounding 10 s up the 0.1 rad incline (003_aa8f4f8253df3b9d.txt, Sec. 3.3).
-# Home pose of 003 Table 1 (all angles 0), planar sagittal model; initial velocities are a
+# C-leg quadruped bounding 10 s up the 0.1 rad incline ([cleg] Sec. 3.3).
+# Home pose of [cleg] Table 1 (all angles 0), planar sagittal model; initial velocities are a
 # choice (the thesis gives none): see biosim/systems/quadruped/README.md.
 system: quadruped
 variant: planar

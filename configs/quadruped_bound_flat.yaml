@@ -1,4 +1,4 @@
-# C-leg quadruped bounding 10 s on level ground (003_aa8f4f8253df3b9d.txt; the incline set to 0).
+# C-leg quadruped bounding 10 s on level ground ([cleg]; the incline set to 0).
 system: quadruped
 variant: planar
 seed: 0

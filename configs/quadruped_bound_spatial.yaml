@@ -1,5 +1,5 @@
 # C-leg quadruped, four legs on a free body (front pair and back pair in phase), 10 s up the
-# 0.1 rad incline (003_aa8f4f8253df3b9d.txt, Sec. 3.3); 3-D tracking view.
+# 0.1 rad incline ([cleg] Sec. 3.3); 3-D tracking view.
 system: quadruped
 variant: spatial
 seed: 0

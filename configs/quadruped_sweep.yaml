@@ -1,4 +1,4 @@
-# Sweep-ready base of the C-leg quadruped bound (003_aa8f4f8253df3b9d.txt): the two swept axes
+# Sweep-ready base of the C-leg quadruped bound ([cleg]): the two swept axes
 # are params.incline_rad and params.leg_stiffness_n_per_m, e.g.
 #   for th in 0.0 0.05 0.1 0.15; do for k in 2400 3600 4800; do
 #     biosim run configs/quadruped_sweep.yaml --no-video \

@@ -8,9 +8,9 @@ import pytest
 
 from biosim.config import resolve
 from biosim.core.controller import RandomController
-from biosim.core.loop import apply_sim_options, simulate
+from biosim.core.loop import simulate
 from biosim.core.record import Recorder
-from biosim.core.spec_utils import compile_spec, unnamed_elements
+from biosim.core.spec_utils import apply_sim_options, compile_spec, unnamed_elements
 from biosim.models import model_files
 from biosim.registry import SYSTEMS
 from biosim.runner import prepare, run_experiment

@@ -5,9 +5,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from biosim.config import SimConfig
 from biosim.core.loop import simulate
 from biosim.core.record import Recorder
+from biosim.core.schema import SimConfig
 
 XML = """
 <mujoco>

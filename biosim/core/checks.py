@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal
 
 from biosim.core.record import RunData
@@ -25,13 +25,18 @@ class PaperCheck:
 
     Attributes:
         name: short snake_case id (``compound_pendulum_period``).
-        source: where the claim is (``001 Eq. 21``, ``Table 1``).
+        source: where the claim is (``[exo12] Eq. 21``; keys in docs/papers.md), or
+            ``(derived)`` / ``(choice)`` for our own targets.
         description: what is compared, in words.
         paper_value: the paper's (or the paper's equation's) number. May depend on the
             run's parameters: pass ``expected`` instead.
         unit: unit of both values.
         tolerance: allowed deviation, relative (fraction) or absolute per ``tolerance_kind``.
-        measure: ``measure(run) -> float`` on the simulated run.
+        measure: ``measure(run) -> float`` on the simulated run, for a quantity that is not
+            one of the system's metrics.
+        metric: instead of ``measure``, the key (dotted for nested ones: ``elements.coxa.l``)
+            of a scalar in the system's computed metrics (``metrics.json`` ``results``): the
+            check reads the number the run already computed instead of computing it again.
         kind: ``gate`` or ``report``.
         comparison: ``within`` (|sim - paper| <= tol), ``at_least`` (sim >= paper - tol) or
             ``at_most`` (sim <= paper + tol).
@@ -45,7 +50,8 @@ class PaperCheck:
     description: str
     unit: str
     tolerance: float
-    measure: Callable[[RunData], float]
+    measure: Callable[[RunData], float] | None = None
+    metric: str | None = None
     paper_value: float = math.nan
     kind: Literal["gate", "report"] = "gate"
     tolerance_kind: Literal["rel", "abs"] = "rel"
@@ -53,11 +59,23 @@ class PaperCheck:
     applies: Callable[[Any], bool] = _always
     expected: Callable[[RunData], float] | None = None
 
-    def evaluate(self, run: RunData) -> dict[str, Any]:
-        """Measure and compare; never raises for a failed measurement (reports it)."""
+    def __post_init__(self) -> None:
+        if (self.measure is None) == (self.metric is None):
+            raise ValueError(f"PaperCheck {self.name!r}: give exactly one of measure or metric")
+
+    def evaluate(self, run: RunData, results: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """Measure and compare; never raises for a failed measurement (reports it).
+
+        Args:
+            run: the recorded run.
+            results: the system's computed metrics for ``run`` (read by ``metric`` checks).
+        """
         try:
             ref = float(self.expected(run)) if self.expected else float(self.paper_value)
-            sim = float(self.measure(run))
+            if self.metric is not None:
+                sim = float(_lookup(results, self.metric))
+            else:
+                sim = float(self.measure(run))
         except Exception as exc:  # noqa: BLE001 - a broken measurement is reported, not fatal
             return self._row(math.nan, math.nan, False, f"not measurable: {exc}")
         tol_abs = self.tolerance * abs(ref) if self.tolerance_kind == "rel" else self.tolerance
@@ -90,9 +108,27 @@ class PaperCheck:
         }
 
 
-def evaluate_checks(checks: Sequence[PaperCheck], run: RunData) -> list[dict[str, Any]]:
-    """Evaluate the checks that apply to ``run.config``."""
-    return [c.evaluate(run) for c in checks if c.applies(run.config)]
+def _lookup(results: Mapping[str, Any] | None, key: str) -> Any:
+    """``results[a][b]`` for the dotted key ``a.b``; a missing key is "not computed"."""
+    node: Any = results
+    for part in key.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise KeyError(f"metric {key!r} was not computed")
+        node = node[part]
+    return node
+
+
+def evaluate_checks(
+    checks: Sequence[PaperCheck], run: RunData, results: Mapping[str, Any] | None = None
+) -> list[dict[str, Any]]:
+    """Evaluate the checks that apply to ``run.config``.
+
+    Args:
+        checks: the system's paper checks.
+        run: the recorded run.
+        results: the system's metrics already computed for ``run``.
+    """
+    return [c.evaluate(run, results) for c in checks if c.applies(run.config)]
 
 
 def format_table(rows: Sequence[dict[str, Any]]) -> str:

@@ -17,7 +17,7 @@ from typing import Protocol, runtime_checkable
 import mujoco
 import numpy as np
 
-from biosim.config import params_dataclass
+from biosim.core.schema import params_dataclass
 
 
 @runtime_checkable

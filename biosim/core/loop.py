@@ -7,11 +7,13 @@ import sys
 import time as _time
 
 import mujoco
+import numpy as np
 from tqdm import tqdm
 
-from biosim.config import SimConfig
 from biosim.core.controller import Controller, HasTelemetry
+from biosim.core.inverse import PrescribedMotion, set_motion
 from biosim.core.record import Recorder
+from biosim.core.schema import SimConfig
 from biosim.errors import SimulationDiverged
 
 _WARNING_NAMES = {
@@ -41,17 +43,6 @@ def route_mujoco_warnings_to_stderr() -> None:
     keeps MuJoCo from writing log files into whatever folder the user ran from.
     """
     mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
-
-
-def apply_sim_options(spec: mujoco.MjSpec, sim: SimConfig) -> None:
-    """Write the config's timestep and integrator into a spec before compiling."""
-    spec.option.timestep = sim.timestep_s
-    spec.option.integrator = {
-        "Euler": mujoco.mjtIntegrator.mjINT_EULER,
-        "RK4": mujoco.mjtIntegrator.mjINT_RK4,
-        "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
-        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
-    }[sim.integrator]
 
 
 def describe_warnings(model: mujoco.MjModel, data: mujoco.MjData) -> str:
@@ -100,6 +91,8 @@ def simulate(
         LoopOutcome; ``diverged`` holds a :class:`SimulationDiverged` (not raised) so the
         caller can still write the run directory.
     """
+    if isinstance(controller, PrescribedMotion):
+        return prescribe(model, data, controller, sim, recorder, progress)
     n_sub = sim.n_substeps
     n_ctrl = sim.n_control_steps
     telemetry = controller.telemetry if isinstance(controller, HasTelemetry) else None
@@ -145,3 +138,58 @@ def _diverged(recorder: Recorder, data: mujoco.MjData, what: str) -> SimulationD
         return SimulationDiverged(float(data.time), what, {})
     t, qpos, qvel = last
     return SimulationDiverged(t, what, {"qpos": qpos, "qvel": qvel})
+
+
+def prescribe(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    motion: PrescribedMotion,
+    sim: SimConfig,
+    recorder: Recorder,
+    progress: bool = False,
+) -> LoopOutcome:
+    """The prescribed-motion run mode: impose ``motion`` at every sample; no integration.
+
+    At each sample time t_i = t_0 + i ctrl_dt (i = 0 .. n_control_steps) the reference state
+    is written into ``data``, ``mj_inverse`` computes the forces that produce it, and the
+    sample (with its qacc) is recorded. A non-finite reference stops the run as a divergence,
+    keeping the samples before it.
+
+    Args:
+        model, data: compiled model and its data (initial state set, ``mj_forward`` done).
+        motion: the reset :class:`~biosim.core.inverse.PrescribedMotion`.
+        sim: rates (``ctrl_dt_s`` is the sample period; ``timestep_s`` is not used).
+        recorder: sized for ``sim.n_control_steps + 1`` samples, created with ``record_qacc``.
+        progress: show a tqdm bar on stderr.
+    """
+    if recorder.qacc is None:
+        raise ValueError("a prescribed-motion run needs Recorder(..., record_qacc=True)")
+    telemetry = motion.telemetry if isinstance(motion, HasTelemetry) else None
+    n = sim.n_control_steps
+    t0 = float(data.time)
+    bar = tqdm(total=n + 1, disable=not progress, unit="sample", file=sys.stderr, leave=False)
+    diverged = None
+    wall0 = _time.perf_counter()
+    i = 0
+    try:
+        for i in range(n + 1):  # noqa: B007 - i is read after the loop
+            t = t0 + i * sim.ctrl_dt_s
+            qpos, qvel, qacc = motion.reference(model, t)
+            if not (
+                np.all(np.isfinite(qpos))
+                and np.all(np.isfinite(qvel))
+                and np.all(np.isfinite(qacc))
+            ):
+                diverged = _diverged(
+                    recorder, data, f"prescribed motion not finite at t = {t:.6g} s"
+                )
+                break
+            data.time = t
+            set_motion(model, data, qpos, qvel, qacc)
+            recorder.sample(data, telemetry)
+            bar.update(1)
+        else:
+            i = n
+    finally:
+        bar.close()
+    return LoopOutcome(diverged, i, _time.perf_counter() - wall0)

@@ -4,7 +4,7 @@ In the loop, :class:`Recorder` copies the raw state into preallocated arrays (ti
 qvel, act, ctrl, qfrc_applied, controller telemetry). After the loop, :func:`derive` replays
 every recorded state through ``mj_forward`` to compute actuator forces and the system's named
 signals, so the hot loop stays lean and every derived number matches its recorded state
-exactly. :func:`write_run_dir` writes everything into a temporary sibling folder and renames it
+exactly. :class:`RunDirectory` collects everything in a temporary sibling folder and renames it
 into place, so an interrupted run never looks complete.
 """
 
@@ -22,6 +22,8 @@ from typing import Any
 
 import mujoco
 import numpy as np
+
+from biosim.core import inverse
 
 RAW_FIELDS = ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied")
 
@@ -44,7 +46,7 @@ class Recorder:
     ``mj_getState`` call so recording costs about a microsecond per sample.
     """
 
-    def __init__(self, model: mujoco.MjModel, n_samples: int) -> None:
+    def __init__(self, model: mujoco.MjModel, n_samples: int, record_qacc: bool = False) -> None:
         self.capacity = n_samples
         self.n = 0
         self._model = model
@@ -55,6 +57,8 @@ class Recorder:
             size = mujoco.mj_stateSize(model, int(bit))
             self._slices[name] = slice(start, start + size)
             start += size
+        # Prescribed-motion runs also keep the imposed qacc, which mj_getState does not hold.
+        self.qacc = np.zeros((n_samples, model.nv)) if record_qacc else None
         self.telemetry: dict[str, np.ndarray] = {}
         self._last_telemetry: Mapping[str, Any] | None = None
 
@@ -69,6 +73,8 @@ class Recorder:
         if i >= self.capacity:
             raise IndexError("recorder is full")
         mujoco.mj_getState(self._model, data, self.state[i], STATE_SPEC)
+        if self.qacc is not None:
+            self.qacc[i] = data.qacc
         if telemetry is not None:
             # The final sample reuses the last telemetry: calling the controller's state
             # again without a control step would be a different quantity.
@@ -96,6 +102,8 @@ class Recorder:
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded rows as arrays (copies), telemetry keys prefixed ``telemetry/``."""
         out = {f: np.ascontiguousarray(self.field(f)) for f in RAW_FIELDS}
+        if self.qacc is not None:
+            out["qacc"] = self.qacc[: self.n].copy()
         for k, v in self.telemetry.items():
             out[f"telemetry/{k}"] = v[: self.n].copy()
         return out
@@ -116,6 +124,21 @@ def replay(
     mujoco.mj_forward(model, data)
 
 
+def replay_inverse(
+    model: mujoco.MjModel, arrays: Mapping[str, np.ndarray], index: int, data: mujoco.MjData
+) -> None:
+    """Put prescribed sample ``index`` (with its ``qacc``) into ``data``; run ``mj_inverse``."""
+    data.time = arrays["time"][index]
+    if model.na:
+        data.act[:] = arrays["act"][index]
+    if model.nu:
+        data.ctrl[:] = arrays["ctrl"][index]
+    data.qfrc_applied[:] = arrays["qfrc_applied"][index]
+    inverse.set_motion(
+        model, data, arrays["qpos"][index], arrays["qvel"][index], arrays["qacc"][index]
+    )
+
+
 def derive(
     model: mujoco.MjModel,
     arrays: Mapping[str, np.ndarray],
@@ -123,16 +146,32 @@ def derive(
 ) -> dict[str, np.ndarray]:
     """Actuator forces and named signals for every recorded sample.
 
+    A prescribed-motion run (its arrays hold ``qacc``) is replayed through ``mj_inverse``
+    instead of ``mj_forward`` (:mod:`biosim.core.inverse`): ``actuator_force`` is then the
+    inverse-dynamics solution, and ``qfrc_inverse``, ``qfrc_residual``,
+    ``joint_reaction_world`` and ``joint_reaction_body`` are added.
+
     Returns:
-        ``{"actuator_force": (n, nu), "signals/<name>": (n, ...)}``.
+        ``{"actuator_force": (n, nu), "signals/<name>": (n, ...)}`` (plus the inverse arrays).
     """
     n = len(arrays["time"])
     data = mujoco.MjData(model)
     out: dict[str, np.ndarray] = {"actuator_force": np.zeros((n, model.nu))}
+    prescribed = "qacc" in arrays
+    if prescribed:
+        out["qfrc_inverse"] = np.zeros((n, model.nv))
+        out["qfrc_residual"] = np.zeros((n, model.nv))
+        out["joint_reaction_world"] = np.zeros((n, model.njnt, 6))
+        out["joint_reaction_body"] = np.zeros((n, model.njnt, 6))
     bufs: dict[str, np.ndarray] = {}
     for i in range(n):
-        replay(model, arrays, i, data)
-        out["actuator_force"][i] = data.actuator_force
+        if prescribed:
+            replay_inverse(model, arrays, i, data)
+            for k, v in inverse.inverse_arrays(model, data).items():
+                out[k][i] = v
+        else:
+            replay(model, arrays, i, data)
+            out["actuator_force"][i] = data.actuator_force
         for name, fn in signals.items():
             v = np.asarray(fn(model, data), dtype=float)
             if name not in bufs:
@@ -199,10 +238,14 @@ def column_names(model: mujoco.MjModel, arrays: Mapping[str, np.ndarray]) -> lis
             names.append("time")
         elif key == "qpos":
             names += [f"qpos/{n}" for n in qpos_names]
-        elif key in ("qvel", "qfrc_applied"):
+        elif key in ("qvel", "qfrc_applied", "qacc", "qfrc_inverse", "qfrc_residual"):
             names += [f"{key}/{n}" for n in qvel_names]
         elif key in ("ctrl", "actuator_force"):
             names += [f"{key}/{n}" for n in act_names]
+        elif key in ("joint_reaction_world", "joint_reaction_body"):
+            jn = [model.joint(j).name or f"joint{j}" for j in range(model.njnt)]
+            comp = ("fx", "fy", "fz", "mx", "my", "mz")
+            names += [f"{key}/{n}_{c}" for n in jn for c in comp]
         elif key == "act":
             names += [f"act/{i}" for i in range(arr.shape[1])]
         else:

@@ -12,8 +12,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from biosim.config import CameraConfig
 from biosim.core.record import replay
+from biosim.core.schema import CameraConfig
 from biosim.errors import ConfigError
 
 

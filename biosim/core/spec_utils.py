@@ -11,6 +11,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from biosim.core.schema import SimConfig
 from biosim.errors import BuildError
 
 
@@ -95,6 +96,17 @@ def set_inertia(
     body.ipos = list(com)
     body.inertia = list(diag_inertia)
     body.explicitinertial = True
+
+
+def apply_sim_options(spec: mujoco.MjSpec, sim: SimConfig) -> None:
+    """Write the config's timestep and integrator into a spec before compiling."""
+    spec.option.timestep = sim.timestep_s
+    spec.option.integrator = {
+        "Euler": mujoco.mjtIntegrator.mjINT_EULER,
+        "RK4": mujoco.mjtIntegrator.mjINT_RK4,
+        "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+    }[sim.integrator]
 
 
 def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:

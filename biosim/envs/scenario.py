@@ -9,7 +9,7 @@ from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
 from dm_env import specs
 
-from biosim.config import ExperimentConfig
+from biosim.core.schema import ExperimentConfig
 from biosim.registry import SYSTEMS
 from biosim.runner import build_model
 
@@ -28,7 +28,7 @@ class ScenarioTask(control.Task):
         c = self._cfg
         with physics.reset_context():
             self._entry.initialize(model, data, c.params, c.initial, c.variant, self._rng)
-        self._signals = dict(self._entry.signals(model, c.params))
+        self._signals = dict(self._entry.signals(model, c.params, c.variant))
 
     def action_spec(self, physics: dm_mujoco.Physics) -> specs.BoundedArray:
         m = physics.model

@@ -1,4 +1,4 @@
-"""MjSpec builder of the centipede limb (000_4615f409040da4ed.txt, Eq. 3, Table 2, Appendix A).
+"""MjSpec builder of the centipede limb ([centipede] Eq. 3, Table 2, Appendix A).
 
 Units: mm, g, s throughout, so forces are g mm/s^2 (1e-6 N), torques g mm^2/s^2 (1e-9 N m)
 and gravity, when on, is 9810 mm/s^2.
@@ -7,7 +7,7 @@ Frames. The fixed body ``trunk`` carries the paper's frame (x, y, z): y is the e
 axis and the straight leg points along +z. It is turned so that the paper's y is MuJoCo's up
 (world z) and the leg points along world +x; tests compare positions in the trunk frame.
 
-Chain (000 Eq. 3, SYSTEMS.md 1.2)::
+Chain ([centipede] Eq. 3; segment masses as in README)::
 
     trunk --phi0 (about +y, at the origin)--> coxa (m0)
           --phi1 (about -x, at the origin)--> prefemur (l1, m1)
@@ -20,9 +20,9 @@ and a site on its distal segment (:mod:`muscles` places them); its spring-damper
 length equal to the rest length. Only ``lev_tr_a`` and ``lev_tr_b`` carry actuators (muscles
 pull: control = tension in [0, max_tension]); everything else moves passively.
 
-Variant ``elements``: the five isolated muscle elements of 000 Definition 2, one per segment:
+Variant ``elements``: the five isolated muscle elements of Definition 2, one per segment:
 a mass m_i on a slide, pulled back by one tendon of stiffness K* = C_i^2/(4 m_i) and damping
-C_i, i.e. exactly critical (SYSTEMS.md 1.2).
+C_i, i.e. exactly critical (derived, README).
 """
 
 from __future__ import annotations
@@ -97,7 +97,7 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
     )
     trunk.info = "centipede.builder: fixed trunk frame = the paper's (x, y, z)"
     trunk.add_geom(
-        name="trunk_geom",
+        name=names.TRUNK_GEOM,
         type=mujoco.mjtGeom.mjGEOM_BOX,
         pos=[0.0, 0.0, -1.6],
         size=[2.0, 0.5, 1.4],
@@ -111,11 +111,11 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
     coxa = trunk.add_body(name=names.COXA)
     coxa.add_joint(
         name=names.PHI[0], type=mujoco.mjtJoint.mjJNT_HINGE, axis=_AXIS_PHI0, range=[-0.8, 0.8]
-    ).info = "centipede.builder: phi0, coxa rotation about the vertical (000 Eq. 3)"
+    ).info = "centipede.builder: phi0, coxa rotation about the vertical ([centipede] Eq. 3)"
     rc = 2.0 * r
     spec_utils.set_inertia(coxa, p.m0_g, [0, 0, 0], [0.4 * p.m0_g * rc**2] * 3)
     coxa.add_geom(
-        name="coxa_geom",
+        name=names.COXA_GEOM,
         type=mujoco.mjtGeom.mjGEOM_SPHERE,
         size=[rc, 0, 0],
         rgba=_SEGMENT_RGBA,
@@ -135,12 +135,12 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
             type=mujoco.mjtJoint.mjJNT_HINGE,
             axis=_AXIS_INPLANE,
             range=[-1.6, 1.6],
-        ).info = f"centipede.builder: phi{i}, in the leg plane (000 Eq. 3)"
+        ).info = f"centipede.builder: phi{i}, in the leg plane ([centipede] Eq. 3)"
         spec_utils.set_inertia(
             body, masses[seg], [0, 0, length / 2], _rod_inertia(masses[seg], length, r)
         )
         body.add_geom(
-            name=f"{seg}_geom",
+            name=names.segment_geom(seg),
             type=mujoco.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, 0, 0, 0, length],
             size=[r * (1.0 - 0.1 * i), 0, 0],
@@ -199,24 +199,21 @@ def _build_elements(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
     masses, damp = p.masses_g, p.dampings
     for i, seg in enumerate(SEGMENT_KEYS):
         y = 1.5 * (i - 2)
-        f = {"seg": seg}
         spec.worldbody.add_site(
-            name=names.ELEMENT_ANCHOR.format(**f),
+            name=names.element_anchor(seg),
             pos=[-_ELEMENT_REST_MM, y, TRUNK_HEIGHT_MM],
             size=[0.08, 0, 0],
         )
-        body = spec.worldbody.add_body(
-            name=names.ELEMENT_BODY.format(**f), pos=[0.0, y, TRUNK_HEIGHT_MM]
-        )
-        body.info = f"centipede.builder: muscle element of the {seg} (000 Def. 2)"
+        body = spec.worldbody.add_body(name=names.element_body(seg), pos=[0.0, y, TRUNK_HEIGHT_MM])
+        body.info = f"centipede.builder: muscle element of the {seg} ([centipede] Def. 2)"
         body.add_joint(
-            name=names.ELEMENT_SLIDE.format(**f),
+            name=names.element_slide(seg),
             type=mujoco.mjtJoint.mjJNT_SLIDE,
             axis=[1.0, 0.0, 0.0],
         )
         spec_utils.set_inertia(body, masses[seg], [0, 0, 0], [1e-3, 1e-3, 1e-3])
         body.add_geom(
-            name=f"element_{seg}_geom",
+            name=names.element_geom(seg),
             type=mujoco.mjtGeom.mjGEOM_SPHERE,
             size=[0.2, 0, 0],
             rgba=_SEGMENT_RGBA,
@@ -224,9 +221,9 @@ def _build_elements(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
             conaffinity=0,
             density=0,
         )
-        body.add_site(name=names.ELEMENT_INSERTION.format(**f), size=[0.05, 0, 0])
+        body.add_site(name=names.element_insertion(seg), size=[0.05, 0, 0])
         t = spec.add_tendon(
-            name=names.ELEMENT_TENDON.format(**f),
+            name=names.element_tendon(seg),
             stiffness=[p.critical_stiffness(seg), 0.0, 0.0],
             damping=[damp[seg], 0.0, 0.0],
             springlength=[_ELEMENT_REST_MM, _ELEMENT_REST_MM],
@@ -234,5 +231,5 @@ def _build_elements(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
             rgba=_PASSIVE_RGBA,
         )
         t.info = f"centipede.builder: element {seg}: K* = C^2/(4m), C = C_{seg}"
-        t.wrap_site(names.ELEMENT_ANCHOR.format(**f))
-        t.wrap_site(names.ELEMENT_INSERTION.format(**f))
+        t.wrap_site(names.element_anchor(seg))
+        t.wrap_site(names.element_insertion(seg))

@@ -1,4 +1,4 @@
-"""Controllers of the centipede limb: the paper's recursive pipeline (000 Sec. 5) and the
+"""Controllers of the centipede limb: the paper's recursive pipeline ([centipede] Sec. 5) and the
 open-loop input experiments of Figs. 9-11.
 
 All of them drive only the two input tendons (tension >= 0, g mm/s^2). Each tick of the
@@ -10,7 +10,7 @@ tracking controllers (every ctrl_dt, the paper's dt = 0.01 s):
    joints of a real limb settle where the network puts them (phi_2..4 = H (phi0, phi1)), so
    the null-space posture is that manifold. Forward prediction FK(Phi_ref) of the tip.
 2. The reduced three-muscle fork (Definition 4) gives (l1, l2, l_xi) for the predicted tip by
-   the closed form of SYSTEMS.md 1.3(f); the paper's Newton step with Q^-1 is singular (Q has
+   the closed form (derived, README); the paper's Newton step with Q^-1 is singular (Q has
    rank 2), see :func:`kinematics.fork_lengths`. It is logged with the tangential tip force
    f_T = I theta''/(l2 + l_xi) (Sec. 5.2). The fork is the paper's abstract map, not the
    MuJoCo tendon geometry, so the forces use the lengths of the model's own input tendons at
@@ -32,17 +32,105 @@ import mujoco
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from biosim.systems.centipede import kinematics, muscles, names, statics
-from biosim.systems.centipede.params import (
-    CentipedeParams,
-    ForceLawConfig,
-    GaitConfig,
-    InputLengthsConfig,
-    InputStepConfig,
+from biosim.core.schema import (
+    Bool,
+    FiniteFloat,
+    NonNegativeFloat,
+    PositiveFloat,
+    PositiveInt,
+    Str,
+    params_dataclass,
 )
+from biosim.systems.centipede import kinematics, muscles, names, statics
+from biosim.systems.centipede.params import CentipedeParams
+
+# --- controller settings (the ``controller:`` section of a config) ----------------------
+
+
+@params_dataclass
+class ForceLawConfig:
+    """Section 5.2 force law on the two inputs, shared by the tracking controllers.
+
+    f = f_model + m_in (-l''_ref) + kp (l - l_ref) + kd (l' - l'_ref), clipped to the
+    actuators' ctrlrange ([0, max_tension] unless ``inputs_push``).
+    f_model holds the limb against its passive network and inertia at the reference
+    (``mj_inverse`` on a scratch copy of the model); m_in l'' is the paper's muscle-mass law
+    with m1 = m2 = m0 [C] (Theorem 1 attaches both inputs to m0).
+
+    Attributes:
+        kp_per_s2: length feedback, g mm/s^2 per mm = g/s^2.
+        kd_per_s: rate feedback, g/s.
+        muscle_mass_g: m1 = m2 of the force law.
+        model_feedforward: add f_model.
+    """
+
+    kp_per_s2: NonNegativeFloat = 3000.0
+    kd_per_s: NonNegativeFloat = 60.0
+    muscle_mass_g: NonNegativeFloat = 2.0
+    model_feedforward: Bool = True
+
+
+@params_dataclass
+class GaitConfig:
+    """The paper's recursive pipeline ([centipede] Sec. 5) tracking the 9-point gait loop.
+
+    Attributes:
+        cycle_s: duration of one gait cycle [C] (the paper does not state it). 8 s: pulling
+            muscles cannot return the over-damped limb faster than its slow passive roots
+            (~0.33 /s); the paper's signed force law tracks a 2 s cycle (README "Pull-only").
+        points_file: CSV of the 9 loop points in the package's ``data/`` folder.
+        ik_tolerance: relative tip error that stops the IK recursion (eps_p) [C].
+        ik_max_iterations: cap per control tick.
+        ik_damping_mm: mu of the damped pseudo-inverse J^T (J J^T + mu^2 I)^-1.
+        fd_step_s: step h of the finite differences of the references ([centipede] Table 2: dt).
+        force: the section 5.2 force law.
+    """
+
+    cycle_s: PositiveFloat = 8.0
+    points_file: Str = "gait_loop_points.csv"
+    ik_tolerance: PositiveFloat = 1e-6
+    ik_max_iterations: PositiveInt = 50
+    ik_damping_mm: NonNegativeFloat = 1e-3
+    fd_step_s: PositiveFloat = 0.01
+    force: ForceLawConfig = ForceLawConfig()
+
+
+@params_dataclass
+class InputLengthsConfig:
+    """Prescribed input shortenings (Figs. 9-10): l_ref = l_rest - A (1 - cos 2 pi f t)/2.
+
+    Attributes:
+        shortening_a_mm, shortening_b_mm: peak shortening A of lev.tr.a and lev.tr.b.
+        phase_b_rad: phase lag of lev.tr.b.
+        frequency_hz: f.
+        fd_step_s: step h of the finite differences of the references.
+        force: the section 5.2 force law.
+    """
+
+    shortening_a_mm: NonNegativeFloat = 0.06
+    shortening_b_mm: NonNegativeFloat = 0.01
+    phase_b_rad: FiniteFloat = 1.5707963267948966
+    frequency_hz: PositiveFloat = 0.5
+    fd_step_s: PositiveFloat = 0.01
+    force: ForceLawConfig = ForceLawConfig()
+
+
+@params_dataclass
+class InputStepConfig:
+    """Open-loop tension step on the inputs ([centipede] Fig. 11).
+
+    Attributes:
+        step_time_s: when the step is applied.
+        tension_a, tension_b: tensions after the step (g mm/s^2).
+    """
+
+    step_time_s: NonNegativeFloat = 0.1
+    tension_a: NonNegativeFloat = 30.0
+    tension_b: NonNegativeFloat = 0.0
+
 
 DATA = Path(__file__).parent / "data"
-#: Cylinder radius r of the input muscles in I = r^2 m (SYSTEMS.md 1.6), mm.
+#: Cylinder radius r of the input muscles in I = r^2 m [C], mm.
 MUSCLE_RADIUS_MM = 0.05
 _LENGTH_NEWTON_TOL_MM = 1e-12
 
@@ -156,7 +244,7 @@ class _InputForceLaw:
 
 
 class GaitTracker:
-    """The paper's recursive pipeline tracking the 9-point gait loop (000 Sec. 5, Fig. 14)."""
+    """The paper's recursive pipeline tracking the 9-point gait loop (Sec. 5, Fig. 14)."""
 
     def __init__(self, cfg: GaitConfig, params: CentipedeParams, model: mujoco.MjModel) -> None:
         self.cfg = cfg
@@ -172,7 +260,7 @@ class GaitTracker:
         reach = params.limb_length_mm
         self._l_xi = reach - lev_b.length_mm  # fork tip at the rest reach (see README)
         self._theta_rest = theta_rest
-        # m_xi = m1 + m2 + m3 + m4 (segments), SYSTEMS.md 1.6.
+        # m_xi = m1 + m2 + m3 + m4 (segments) [C].
         self._m_xi = params.m1_g + params.m2_g + params.m3_g + params.m4_g
 
     def _posture(self, phi: np.ndarray) -> np.ndarray:
@@ -261,7 +349,7 @@ class _Sample:
 
 
 class InputLengthTracker:
-    """Prescribed input-muscle shortenings (000 Figs. 9-10) through the same force law.
+    """Prescribed input-muscle shortenings ([centipede] Figs. 9-10) through the same force law.
 
     l_ref,a(t) = l_rest,a - A_a (1 - cos 2 pi f t)/2 and the same for b, started later by
     phase_b / (2 pi f). The joint reference is the passive-equilibrium pose with those input
@@ -321,7 +409,7 @@ class InputLengthTracker:
 
 
 class InputStep:
-    """Open-loop tension step on the inputs at ``step_time_s`` (000 Fig. 11)."""
+    """Open-loop tension step on the inputs at ``step_time_s`` ([centipede] Fig. 11)."""
 
     def __init__(
         self, cfg: InputStepConfig, params: CentipedeParams, model: mujoco.MjModel

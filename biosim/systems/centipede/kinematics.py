@@ -1,5 +1,5 @@
-"""Closed forms of 000 Sec. 4-5: Eq. 3 forward kinematics, its Jacobian, the paper's IK
-recursion, and the reduced three-muscle fork (Definition 4), corrected per SYSTEMS.md 1.3-1.4.
+"""Closed forms of [centipede] Sec. 4-5: Eq. 3 forward kinematics, its Jacobian, the paper's IK
+recursion, and the reduced three-muscle fork (Definition 4), typos corrected (README).
 
 All lengths mm, angles rad, in the paper's frame (y elevation, straight leg along +z).
 """
@@ -12,12 +12,12 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-#: Relative tip error that stops the IK recursion (eps_p, SYSTEMS.md 1.6).
+#: Relative tip error that stops the IK recursion (eps_p) [C].
 IK_TOLERANCE = 1e-6
 
 
 def forward(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
-    """Tip position of 000 Eq. 3.
+    """Tip position of [centipede] Eq. 3.
 
     x = sin(phi0) S, y = sum l_i sin(c_i), z = cos(phi0) S, with c_i = phi1 + ... + phi_i and
     S = sum l_i cos(c_i).
@@ -36,7 +36,7 @@ def forward(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
 
 
 def jacobian(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
-    """Closed-form 3x5 Jacobian d(tip)/d(Phi) of Eq. 3 (SYSTEMS.md 1.3(a), typo 2 fixed).
+    """Closed-form 3x5 Jacobian d(tip)/d(Phi) of Eq. 3 (derived; the printed y-row is garbled).
 
     J[:, 0] = (cos phi0 S, 0, -sin phi0 S); J[:, j] = (-sin phi0 S_j, C_j, -cos phi0 S_j) with
     S_j = sum_{i>=j} l_i sin c_i and C_j = sum_{i>=j} l_i cos c_i.
@@ -56,7 +56,7 @@ def jacobian(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
 
 
 def damped_pinv(J: np.ndarray, mu: float) -> np.ndarray:
-    """Right pseudo-inverse J^T (J J^T + mu^2 I)^-1 (000 Sec. 5.1 with typo 3 fixed)."""
+    """Right pseudo-inverse J^T (J J^T + mu^2 I)^-1 ([centipede] Sec. 5.1, corrected: README)."""
     return J.T @ np.linalg.inv(J @ J.T + mu * mu * np.eye(J.shape[0]))
 
 
@@ -86,11 +86,11 @@ def solve_ik(
     mu: float = 1e-3,
     posture: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> IKResult:
-    """The paper's IK recursion Phi_{t+1} = Phi_t + J^+ (p_ref - FK(Phi_t)) (000 Sec. 5.1).
+    """The paper's IK recursion Phi_{t+1} = Phi_t + J^+ (p_ref - FK(Phi_t)) ([centipede] Sec. 5.1).
 
     Stops on the relative-error criterion |p_ref - FK| / |p_ref| < tolerance. J^+ is the damped
     right pseudo-inverse; with two redundant joints an optional null-space term
-    (I - J^+ J)(posture(Phi) - Phi) chooses among the solutions (SYSTEMS.md 1.3(b)).
+    (I - J^+ J)(posture(Phi) - Phi) chooses among the solutions [C].
     Angles are wrapped to (-pi, pi].
 
     Args:
@@ -118,11 +118,11 @@ def solve_ik(
     return IKResult(phi, k, err, err < tolerance)
 
 
-# --- The reduced three-muscle fork (000 Definition 4, Sec. 5.1; SYSTEMS.md 1.3(e)-(f)) ---
+# --- The reduced three-muscle fork ([centipede] Definition 4, Sec. 5.1; corrected, README) ---
 
 
 def reduced_network_length(lengths: dict[str, float]) -> float:
-    """l_xi of 000 Eq. 34 (parallel averages, series sums, Delta-Y), not the printed Eq. 57c.
+    """l_xi of Eq. 34 (parallel averages, series sums, Delta-Y), not the printed Eq. 57c.
 
     Args:
         lengths: element lengths ``b1, b2, c1, c2, d, e1, e2, f1, f2, g, h1, h2, h3`` (mm).
@@ -143,7 +143,7 @@ class Fork:
     """Geometry of the three-muscle fork: l1 horizontal from the pivot, l2 and l_xi collinear.
 
     Attributes:
-        d_s: offset of l1 along the horizontal (mm); SYSTEMS.md 1.6: l1 - l2 cos theta_rest.
+        d_s: offset of l1 along the horizontal (mm), derived: l1 - l2 cos theta_rest.
         l1, l2, l_xi: muscle lengths (mm).
     """
 
@@ -169,7 +169,7 @@ class Fork:
 
 
 def fork_rest(l1: float, l2: float, theta_rest: float, l_xi: float) -> Fork:
-    """The fork at rest: d_s = l1 - l2 cos(theta_rest) (SYSTEMS.md 1.6: d_s = 0.2151 mm)."""
+    """The fork at rest: d_s = l1 - l2 cos(theta_rest) (derived: d_s = 0.2151 mm)."""
     return Fork(l1 - l2 * math.cos(theta_rest), l1, l2, l_xi)
 
 
@@ -178,7 +178,7 @@ def fork_lengths(x: float, y: float, d_s: float, l_xi: float) -> tuple[float, fl
 
     The paper's Newton step Lambda_{t+1} = Lambda_t + Q^-1 A cannot be used: (x, y, theta) of
     the fork are dependent (theta = atan2(y, x)), so Q = d(x, y, theta)/d(l1, l2, l_xi) has
-    rank 2 everywhere (SYSTEMS.md 1.3(f), typo 9). The consistent replacement is the closed
+    rank 2 everywhere (derived, README). The consistent replacement is the closed
     form: R = |(x, y)|, theta = atan2(y, x), l_xi kept from the passive network, l2 = R - l_xi,
     l1 = d_s + l2 cos(theta).
     """
@@ -189,7 +189,7 @@ def fork_lengths(x: float, y: float, d_s: float, l_xi: float) -> tuple[float, fl
 
 
 def fork_q_matrix(f: Fork) -> np.ndarray:
-    """Q = d(x, y, theta)/d(l1, l2, l_xi) of the fork (SYSTEMS.md 1.3(f), corrected partials)."""
+    """Q = d(x, y, theta)/d(l1, l2, l_xi) of the fork (derived, corrected partials)."""
     u, r = f.u, f.l2 + f.l_xi
     s = math.sqrt(max(1e-300, 1.0 - u * u))
     return np.array(

@@ -1,7 +1,7 @@
-"""The appendix muscle tables (000 Appendices A-E) and where each muscle attaches.
+"""The appendix muscle tables ([centipede] Appendices A-E) and where each muscle attaches.
 
 The tables are data files (``data/appendix_*.csv``) with the printed name next to the
-corrected one (SYSTEMS.md 1.2: ``dve`` -> ``dvc``, ``dvc. 1`` -> ``dvc.1``, ``pr.ta. 1`` ->
+corrected one ([C], README: ``dve`` -> ``dvc``, ``dvc. 1`` -> ``dvc.1``, ``pr.ta. 1`` ->
 ``pr.ta.l``, suffix `` E`` -> ``_E``). Appendix D's 24 gamma angles printed as
 pi - arccos(u_z) are kept as printed next to the consistent value.
 
@@ -13,7 +13,7 @@ frame is the Eq. 3 frame turned by -90 deg about y::
     p_leg = R p_appendix,   R = [[0, 0, -1], [0, 1, 0], [1, 0, 0]]
 
 Attachment points. The paper gives r - q only, not q. Each muscle joins the two segments of
-SYSTEMS.md 1.2's connectivity table (Theorem 1's mass differences). At the rest pose
+the connectivity of Theorem 1's mass differences (derived, README). At the rest pose
 (all angles zero) we put the middle of the muscle at the centre of the joints it crosses,
 moved off the first crossed joint axis by ``attachment_offset_mm`` in the direction that
 makes the lever arm largest (a x u), and the two ends at mid -/+ (r - q)/2, the proximal end
@@ -42,7 +42,7 @@ APPENDIX_TO_LEG = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
 TRUNK = "trunk"
 _SEG_INDEX = {TRUNK: -1, "coxa": 0, "prefemur": 1, "femur": 2, "tibia": 3, "tarsus": 4}
 
-#: (proximal, distal) segment of every muscle; SYSTEMS.md 1.2 connectivity. The 19 passive
+#: (proximal, distal) segment of every muscle; connectivity from Theorem 1 (derived). The 19 passive
 #: trunk-coxa muscles join trunk -> coxa; a "_E" row belongs to the muscle of the same name.
 #: lev.tr.a/b: trunk -> prefemur, see README ("Input muscles"): Theorem 1 gives them m0, but a
 #: muscle ending on the coxa body spans phi0 only, and two inputs on one joint would reach a

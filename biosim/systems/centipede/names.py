@@ -1,4 +1,4 @@
-"""MJCF element names of the centipede limb, in the paper's terms (000 Eq. 3, Appendix A)."""
+"""MJCF element names of the centipede limb, in the paper's terms (Eq. 3, Appendix A)."""
 
 MODEL = "centipede"
 
@@ -11,24 +11,57 @@ TIBIA = "tibia"  # link l3, mass m3
 TARSUS = "tarsus"  # link l4, mass m4
 SEGMENTS = (COXA, PREFEMUR, FEMUR, TIBIA, TARSUS)
 
-# Joints (000 Eq. 3): phi0 about the vertical y axis, phi1..phi4 in the leg plane.
+# Joints ([centipede] Eq. 3): phi0 about the vertical y axis, phi1..phi4 in the leg plane.
 PHI = ("phi0", "phi1", "phi2", "phi3", "phi4")
 
 TIP = "tip"  # site at the end of l4
 ORIGIN = "coxa_centre"  # site at the origin of the paper's frame
 
-# The two input muscles (000 Sec. 3: lev.tr.a = l1, lev.tr.b = l2) and their actuators.
+# The two input muscles ([centipede] Sec. 3: lev.tr.a = l1, lev.tr.b = l2) and their actuators.
 LEV_TR_A = "lev_tr_a"
 LEV_TR_B = "lev_tr_b"
 INPUTS = (LEV_TR_A, LEV_TR_B)
 ACTUATORS = ("lev_tr_a_tension", "lev_tr_b_tension")
 
+# Drawn geometry.
+TRUNK_GEOM = "trunk_geom"
+COXA_GEOM = "coxa_geom"
+
+
+def segment_geom(seg: str) -> str:
+    """Capsule drawing one limb segment."""
+    return f"{seg}_geom"
+
+
 # Variant "elements": the isolated muscle elements of Definition 2, one per segment.
-ELEMENT_BODY = "element_{seg}"
-ELEMENT_SLIDE = "element_{seg}_elongation"
-ELEMENT_TENDON = "element_{seg}_muscle"
-ELEMENT_ANCHOR = "element_{seg}_anchor"
-ELEMENT_INSERTION = "element_{seg}_insertion"
+def element_body(seg: str) -> str:
+    """Mass m_i of segment ``seg``'s muscle element."""
+    return f"element_{seg}"
+
+
+def element_slide(seg: str) -> str:
+    """Elongation l(t) of the element (mm)."""
+    return f"element_{seg}_elongation"
+
+
+def element_tendon(seg: str) -> str:
+    """The element's spring-damper tendon."""
+    return f"element_{seg}_muscle"
+
+
+def element_anchor(seg: str) -> str:
+    """Fixed end of the element's tendon."""
+    return f"element_{seg}_anchor"
+
+
+def element_insertion(seg: str) -> str:
+    """Moving end of the element's tendon (on the element body)."""
+    return f"element_{seg}_insertion"
+
+
+def element_geom(seg: str) -> str:
+    """Sphere drawing the element's mass."""
+    return f"element_{seg}_geom"
 
 
 def tendon_name(muscle: str) -> str:
@@ -37,7 +70,7 @@ def tendon_name(muscle: str) -> str:
 
 
 def origin_site(muscle: str) -> str:
-    """Site at the muscle's start point q (000 Appendix A: the vector is r - q)."""
+    """Site at the muscle's start point q ([centipede] Appendix A: the vector is r - q)."""
     return f"{tendon_name(muscle)}_q"
 
 

@@ -1,20 +1,18 @@
 """Parameters of the centipede limb, units mm, g, s (force g mm/s^2 = 1e-6 N).
 
-Defaults are 000_4615f409040da4ed.txt Table 2 (link lengths, segment masses, stiffnesses
-K_a..K_h, segment dampings, W, dt) as digested in ``shared/SYSTEMS.md`` section 1.2; what the
+Defaults are [centipede] Table 2 (link lengths, segment masses, stiffnesses
+K_a..K_h, segment dampings, W, dt); what the
 paper does not give (attachment offsets, input force range, controller settings) is marked [C].
 The appendix muscle tables are data files, loaded by :mod:`biosim.systems.centipede.muscles`.
 """
 
 from __future__ import annotations
 
-from biosim.config import (
+from biosim.core.schema import (
     Bool,
     FiniteFloat,
     NonNegativeFloat,
     PositiveFloat,
-    PositiveInt,
-    Str,
     params_dataclass,
 )
 
@@ -24,19 +22,19 @@ LETTERS = ("a", "b", "c", "d", "e", "f", "g", "h")
 
 @params_dataclass
 class CentipedeParams:
-    """The limb of 000 Eq. 3 with the passive muscle network of Table 2 (mm, g, s).
+    """The limb of [centipede] Eq. 3 with the passive muscle network of Table 2 (mm, g, s).
 
     Attributes:
-        l1_mm..l4_mm: link lengths. 000 Table 2.
-        m0_g..m4_g: coxa, prefemur, femur, tibia, tarsus masses. 000 Table 2 (mapping to
-            segments: SYSTEMS.md 1.2, every C_i = 2 sqrt(K* m_i)).
-        k_a..k_h: stiffness of the reduced-network elements a..h, g/s^2. 000 Table 2 (unit
+        l1_mm..l4_mm: link lengths. [centipede] Table 2.
+        m0_g..m4_g: coxa, prefemur, femur, tibia, tarsus masses. [centipede] Table 2 (mapping to
+            segments derived, README: every C_i = 2 sqrt(K* m_i)).
+        k_a..k_h: stiffness of the reduced-network elements a..h, g/s^2. [centipede] Table 2 (unit
             printed for K_a only). Letter -> tendon map: :data:`muscles.CLASS_LETTER` [C].
-        c_coxa..c_tarsus: per-segment damping, g/s. 000 Table 2. Each tendon takes the damping
+        c_coxa..c_tarsus: per-segment damping, g/s. Table 2. Each tendon takes the damping
             of the segment it inserts into (its distal end) [C].
-        amplitude_w_mm: W of the muscle response l(t) = W e^(lambda t). 000 Table 2.
+        amplitude_w_mm: W of the muscle response l(t) = W e^(lambda t). [centipede] Table 2.
         gravity_mm_per_s2: |g| along -y (the paper's elevation axis). 0 by default: the
-            paper's muscle equations are homogeneous (SYSTEMS.md 1.6).
+            paper's muscle equations are homogeneous [C].
         attachment_offset_mm: distance of every passive muscle's line from the joint axis it
             crosses first (the lever arm), since the paper gives r - q but not q [C]; sets
             the joint-level damping ratio (see README).
@@ -87,7 +85,7 @@ class CentipedeParams:
 
     @property
     def limb_length_mm(self) -> float:
-        """l1 + l2 + l3 + l4 = 4.5310 mm (000 Table 2)."""
+        """l1 + l2 + l3 + l4 = 4.5310 mm ([centipede] Table 2)."""
         return sum(self.links_mm)
 
     @property
@@ -108,11 +106,11 @@ class CentipedeParams:
         return {x: getattr(self, f"k_{x}") for x in LETTERS}
 
     def critical_stiffness(self, segment: str) -> float:
-        """K* = C_i^2 / (4 m_i): stiffness making segment i exactly critical (SYSTEMS.md 1.2)."""
+        """K* = C_i^2 / (4 m_i): stiffness making segment i exactly critical (derived)."""
         return self.dampings[segment] ** 2 / (4.0 * self.masses_g[segment])
 
     def decay_rate(self, segment: str) -> float:
-        """lambda_i = -C_i / (2 m_i) (1/s), the double root of the critical element (000 Def. 2)."""
+        """lambda_i = -C_i / (2 m_i) (1/s), the double root of the critical element (Def. 2)."""
         return -self.dampings[segment] / (2.0 * self.masses_g[segment])
 
 
@@ -123,7 +121,7 @@ class CentipedeInitialState:
     Attributes:
         phi_rad: (phi0..phi4) at t = 0.
         phi_rate_rad_per_s: their rates.
-        element_elongation_mm: l(0) of every isolated element (000 Table 2: W = 2 mm).
+        element_elongation_mm: l(0) of every isolated element ([centipede] Table 2: W = 2 mm).
         element_rate_from_lambda: l'(0) = lambda_i l(0), the paper's l(t) = W e^(lambda t).
     """
 
@@ -143,85 +141,3 @@ class CentipedeInitialState:
     )
     element_elongation_mm: FiniteFloat = 2.0
     element_rate_from_lambda: Bool = True
-
-
-@params_dataclass
-class ForceLawConfig:
-    """Section 5.2 force law on the two inputs, shared by the tracking controllers.
-
-    f = f_model + m_in (-l''_ref) + kp (l - l_ref) + kd (l' - l'_ref), clipped to the
-    actuators' ctrlrange ([0, max_tension] unless ``inputs_push``).
-    f_model holds the limb against its passive network and inertia at the reference
-    (``mj_inverse`` on a scratch copy of the model); m_in l'' is the paper's muscle-mass law
-    with m1 = m2 = m0 (Theorem 1 attaches both inputs to m0, SYSTEMS.md 1.6).
-
-    Attributes:
-        kp_per_s2: length feedback, g mm/s^2 per mm = g/s^2.
-        kd_per_s: rate feedback, g/s.
-        muscle_mass_g: m1 = m2 of the force law.
-        model_feedforward: add f_model.
-    """
-
-    kp_per_s2: NonNegativeFloat = 3000.0
-    kd_per_s: NonNegativeFloat = 60.0
-    muscle_mass_g: NonNegativeFloat = 2.0
-    model_feedforward: Bool = True
-
-
-@params_dataclass
-class GaitConfig:
-    """The paper's recursive pipeline (000 Sec. 5) tracking the 9-point gait loop.
-
-    Attributes:
-        cycle_s: duration of one gait cycle [C] (the paper does not state it). 8 s: pulling
-            muscles cannot return the over-damped limb faster than its slow passive roots
-            (~0.33 /s); the paper's signed force law tracks a 2 s cycle (README "Pull-only").
-        points_file: CSV of the 9 loop points in the package's ``data/`` folder.
-        ik_tolerance: relative tip error that stops the IK recursion (eps_p, SYSTEMS.md 1.6).
-        ik_max_iterations: cap per control tick.
-        ik_damping_mm: mu of the damped pseudo-inverse J^T (J J^T + mu^2 I)^-1.
-        fd_step_s: step h of the finite differences of the references (000 Table 2: dt).
-        force: the section 5.2 force law.
-    """
-
-    cycle_s: PositiveFloat = 8.0
-    points_file: Str = "gait_loop_points.csv"
-    ik_tolerance: PositiveFloat = 1e-6
-    ik_max_iterations: PositiveInt = 50
-    ik_damping_mm: NonNegativeFloat = 1e-3
-    fd_step_s: PositiveFloat = 0.01
-    force: ForceLawConfig = ForceLawConfig()
-
-
-@params_dataclass
-class InputLengthsConfig:
-    """Prescribed input shortenings (000 Figs. 9-10): l_ref = l_rest - A (1 - cos 2 pi f t)/2.
-
-    Attributes:
-        shortening_a_mm, shortening_b_mm: peak shortening A of lev.tr.a and lev.tr.b.
-        phase_b_rad: phase lag of lev.tr.b.
-        frequency_hz: f.
-        fd_step_s: step h of the finite differences of the references.
-        force: the section 5.2 force law.
-    """
-
-    shortening_a_mm: NonNegativeFloat = 0.06
-    shortening_b_mm: NonNegativeFloat = 0.01
-    phase_b_rad: FiniteFloat = 1.5707963267948966
-    frequency_hz: PositiveFloat = 0.5
-    fd_step_s: PositiveFloat = 0.01
-    force: ForceLawConfig = ForceLawConfig()
-
-
-@params_dataclass
-class InputStepConfig:
-    """Open-loop tension step on the inputs (000 Fig. 11).
-
-    Attributes:
-        step_time_s: when the step is applied.
-        tension_a, tension_b: tensions after the step (g mm/s^2).
-    """
-
-    step_time_s: NonNegativeFloat = 0.1
-    tension_a: NonNegativeFloat = 30.0
-    tension_b: NonNegativeFloat = 0.0

@@ -3,7 +3,7 @@
 With gravity off, the limb at rest under input tensions T = (T_a, T_b) satisfies
 qfrc_spring(Phi) + qfrc_actuator(Phi, T) = 0. The inputs act on phi0 and phi1 only, so the
 distal joints always settle where the passive network alone balances them; the set of tips
-reachable with T >= 0 is a 2-D surface (000 Fig. 8's workspace).
+reachable with T >= 0 is a 2-D surface ([centipede] Fig. 8's workspace).
 """
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ def tip_in_paper_frame(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray
 
 
 def workspace_map(model: mujoco.MjModel, max_tension: float, n: int = 15) -> dict[str, np.ndarray]:
-    """Static tips over an n x n grid of input tensions in [0, max_tension]^2 (000 Fig. 8).
+    """Static tips over an n x n grid of input tensions in [0, max_tension]^2 ([centipede] Fig. 8).
 
     Where no equilibrium continues from the neighbouring grid point (the pull-only limb snaps
     through a fold once T_a + T_b exceeds about 65 g mm/s^2), the row holds NaN.

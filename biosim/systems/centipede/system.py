@@ -1,4 +1,4 @@
-"""Registry entry of the centipede limb (000_4615f409040da4ed.txt): signals, metrics, checks."""
+"""Registry entry of the centipede limb ([centipede]): signals, metrics, checks."""
 
 from __future__ import annotations
 
@@ -9,38 +9,32 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biosim.config import CameraConfig, SimConfig
 from biosim.core.checks import PaperCheck
 from biosim.core.controller import NoGains, make_zero_controller
-from biosim.core.plots import time_series_png
+from biosim.core.plots import Panel, XYView, time_series_png, xy_path_png
 from biosim.core.record import RunData, write_json
+from biosim.core.schema import CameraConfig, SimConfig
 from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
-from biosim.systems.centipede import controllers, names, statics
+from biosim.systems.centipede import controllers, kinematics, names, statics
 from biosim.systems.centipede.builder import VARIANTS, build
-from biosim.systems.centipede.params import (
-    SEGMENT_KEYS,
-    CentipedeInitialState,
-    CentipedeParams,
-    GaitConfig,
-    InputLengthsConfig,
-    InputStepConfig,
-)
+from biosim.systems.centipede.controllers import GaitConfig, InputLengthsConfig, InputStepConfig
+from biosim.systems.centipede.params import SEGMENT_KEYS, CentipedeInitialState, CentipedeParams
 
 #: Gait tracking: RMS tip error over the cycles after the first, as a fraction of the limb
-#: length l1+...+l4 = 4.531 mm (issue target; 000 Fig. 14 shows the loop tracked).
+#: length l1+...+l4 = 4.531 mm ([C]; [centipede] Fig. 14 shows the loop tracked).
 GAIT_RMS_FRACTION = 0.05
 #: Every one of the 9 loop points is passed within this fraction of the limb length.
 GAIT_POINT_FRACTION = 0.10
 #: A joint "moves" when its peak-to-peak angle over the run exceeds this (rad): 0.06 deg.
 JOINT_MOVES_RAD = 1e-3
-#: Critically damped element: l(0.1 s) within 1 % of W e^(0.1 lambda) (SYSTEMS.md A5).
+#: Critically damped element: l(0.1 s) within 1 % of W e^(0.1 lambda) (derived, [C]).
 ELEMENT_DECAY_TOL = 0.01
 #: Over-damped step: overshoot beyond the settled value, fraction of the step size.
 OVERSHOOT_TOL = 0.01
 #: Input-length tracking (Figs. 9-10 runs): RMS error / commanded shortening.
 INPUT_LENGTH_TOL = 0.05
-#: Time of the element check (SYSTEMS.md A5: l(0.1 s)).
+#: Time of the element check, l(0.1 s) [C].
 ELEMENT_CHECK_TIME_S = 0.1
 
 
@@ -55,7 +49,7 @@ def initialize(
     """Joint angles and rates (limb) or W and lambda_i W of every element (elements)."""
     if variant == "elements":
         for seg in SEGMENT_KEYS:
-            j = model.joint(names.ELEMENT_SLIDE.format(seg=seg))
+            j = model.joint(names.element_slide(seg))
             w = initial.element_elongation_mm
             data.qpos[j.qposadr[0]] = w
             data.qvel[j.dofadr[0]] = (
@@ -68,7 +62,7 @@ def initialize(
         data.qvel[j.dofadr[0]] = initial.phi_rate_rad_per_s[k]
 
 
-def signals(model: mujoco.MjModel, params: CentipedeParams) -> dict[str, Any]:
+def signals(model: mujoco.MjModel, params: CentipedeParams, variant: str) -> dict[str, Any]:
     """Tendon lengths and passive tensions; on the limb also the tip and the input lengths."""
     stiff, damp = model.tendon_stiffness.copy(), model.tendon_damping.copy()
     rest = model.tendon_lengthspring[:, 0].copy()
@@ -79,7 +73,7 @@ def signals(model: mujoco.MjModel, params: CentipedeParams) -> dict[str, Any]:
             stiff * (d.ten_length - rest) + damp * d.ten_velocity
         ),
     }
-    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, names.TIP) >= 0:
+    if variant == "limb":
         out["tip_mm"] = statics.tip_in_paper_frame
         ids = [model.tendon(t).id for t in names.INPUTS]
         out["input_length_mm"] = lambda m, d: d.ten_length[ids].copy()
@@ -119,13 +113,13 @@ def element_response(run: RunData) -> dict[str, dict[str, float]]:
     i = int(np.argmin(np.abs(t - ELEMENT_CHECK_TIME_S)))
     out = {}
     for seg in SEGMENT_KEYS:
-        ell = run.qpos_of(names.ELEMENT_SLIDE.format(seg=seg))
+        ell = run.qpos_of(names.element_slide(seg))
         lam = run.params.decay_rate(seg)
         early = (t > 0) & (t <= 0.5)
         fit = float(np.polyfit(t[early], np.log(np.abs(ell[early])), 1)[0])
         out[seg] = {
             "l_at_check_mm": float(ell[i]),
-            "l_expected_mm": float(ell[0] * math.exp(lam * t[i])),
+            "l_expected_mm": float(kinematics.critical_response(t[i], ell[0], lam)),
             "rate_fit_per_s": fit,
             "rate_paper_per_s": lam,
             "min_mm": float(ell.min()),
@@ -138,7 +132,7 @@ def step_overshoot(run: RunData, joints: bool = False) -> float:
 
     Args:
         run: an ``input_step`` run.
-        joints: measure phi0..phi4 instead of the tip's x, y, z (000 Fig. 11 shows the tip).
+        joints: measure phi0..phi4 instead of the tip's x, y, z ([centipede] Fig. 11 shows the tip).
     """
     t0 = run.config.controller.step_time_s
     series = _phi(run) if joints else run.signal("tip_mm")
@@ -198,6 +192,8 @@ def metrics(run: RunData) -> dict[str, Any]:
         out["step_overshoot_fraction_joints"] = step_overshoot(run, joints=True)
     if run.config.controller_name == "input_lengths":
         out["input_length_rms_error_fraction"] = input_length_error(run)
+        short = out["input_shortening_max_mm"]
+        out["input_b_to_a_shortening_ratio"] = short[1] / max(short[0], 1e-12)
     return out
 
 
@@ -224,11 +220,11 @@ def _gait(cfg: Any) -> bool:
 def _element_check(seg: str) -> PaperCheck:
     return PaperCheck(
         name=f"element_decay_{seg}",
-        source="000 Def. 2, Table 2 (C, m) [D: K* = C^2/4m]; SYSTEMS.md A5",
+        source="[centipede] Def. 2, Table 2 (C, m) [D: K* = C^2/4m]; decay at 0.1 s (derived)",
         description=f"{seg} element l(0.1 s) from W, vs W exp(-C t / 2m)",
         unit="mm",
         tolerance=ELEMENT_DECAY_TOL,
-        measure=lambda run: element_response(run)[seg]["l_at_check_mm"],
+        metric=f"elements.{seg}.l_at_check_mm",
         expected=lambda run: element_response(run)[seg]["l_expected_mm"],
         applies=lambda cfg: (
             cfg.variant == "elements"
@@ -243,89 +239,86 @@ PAPER_CHECKS = (
     *(_element_check(s) for s in SEGMENT_KEYS),
     PaperCheck(
         name="gait_tip_rms",
-        source="000 Sec. 6, Fig. 14 (gait loop tracked); issue target 5 % of l1+..+l4",
+        source="[centipede] Sec. 6, Fig. 14 (gait loop tracked); target 5 % of l1+..+l4 (choice)",
         description="RMS tip error after the first cycle, fraction of the limb length",
         unit="-",
         paper_value=0.0,
         tolerance=GAIT_RMS_FRACTION,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=lambda run: gait_errors(run)["rms_mm"] / run.params.limb_length_mm,
+        metric="tip_rms_error_fraction_of_limb",
         applies=_gait,
     ),
     PaperCheck(
         name="gait_points_passed",
-        source="000 Sec. 6, Figs. 13-14 (9 digitised points)",
+        source="[centipede] Sec. 6, Figs. 13-14 (9 digitised points)",
         description="worst closest pass of the 9 loop points in the last cycle, fraction of limb",
         unit="-",
         paper_value=0.0,
         tolerance=GAIT_POINT_FRACTION,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=lambda run: max(gait_errors(run)["point_miss_mm"]) / run.params.limb_length_mm,
+        metric="point_miss_max_fraction_of_limb",
         applies=_gait,
     ),
     PaperCheck(
         name="ik_converged",
-        source="000 Sec. 5.1 (relative-error stop); SYSTEMS.md A6 (< 1e-6)",
+        source="[centipede] Sec. 5.1 (relative-error stop); < 1e-6 (choice)",
         description="largest relative tip error the IK recursion ended with, over the run",
         unit="-",
         paper_value=0.0,
         tolerance=1e-6,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=lambda run: float(run.signal("ik_relative_error").max()),
+        metric="ik_relative_error_max",
         applies=lambda cfg: _limb(cfg) and cfg.controller_name == "gait_tracking",
     ),
     PaperCheck(
         name="underactuated_joints_move",
-        source="000 Sec. 3, Figs. 9-10 (2 inputs move the 5-joint limb)",
+        source="[centipede] Sec. 3, Figs. 9-10 (2 inputs move the 5-joint limb)",
         description="joints with peak-to-peak angle above 1e-3 rad",
         unit="joints",
         paper_value=4.0,
         tolerance=0.0,
         tolerance_kind="abs",
         comparison="at_least",
-        measure=lambda run: float(metrics(run)["joints_moving"]),
+        metric="joints_moving",
         applies=lambda cfg: (
             _limb(cfg) and cfg.controller_name in ("gait_tracking", "input_lengths")
         ),
     ),
     PaperCheck(
         name="step_over_damped",
-        source="000 Def. 2, Fig. 11 (no oscillation after a step)",
+        source="[centipede] Def. 2, Fig. 11 (no oscillation after a step)",
         description="largest overshoot of the tip's x, y, z past the settled value / step",
         unit="-",
         paper_value=0.0,
         tolerance=OVERSHOOT_TOL,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=step_overshoot,
+        metric="step_overshoot_fraction_tip",
         applies=lambda cfg: _limb(cfg) and cfg.controller_name == "input_step",
     ),
     PaperCheck(
         name="input_lengths_tracked",
-        source="000 Sec. 5.2 (forces from length and speed references), Figs. 9-10",
+        source="[centipede] Sec. 5.2 (forces from length and speed references), Figs. 9-10",
         description="RMS input-length error / commanded shortening after the first half period",
         unit="-",
         paper_value=0.0,
         tolerance=INPUT_LENGTH_TOL,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=input_length_error,
+        metric="input_length_rms_error_fraction",
         applies=lambda cfg: _limb(cfg) and cfg.controller_name == "input_lengths",
     ),
     PaperCheck(
         name="input_b_to_a_shortening",
-        source="000 Figs. 9-10 (lev.tr.a dominant / both similar)",
+        source="[centipede] Figs. 9-10 (lev.tr.a dominant / both similar)",
         description="measured max shortening of lev.tr.b / lev.tr.a vs the commanded ratio",
         unit="-",
         tolerance=0.1,
         kind="report",
-        measure=lambda run: (
-            metrics(run)["input_shortening_max_mm"][1]
-            / max(metrics(run)["input_shortening_max_mm"][0], 1e-12)
-        ),
+        metric="input_b_to_a_shortening_ratio",
         expected=lambda run: (
             run.config.controller.shortening_b_mm
             / max(run.config.controller.shortening_a_mm, 1e-12)
@@ -339,36 +332,44 @@ def plots(run: RunData, out_dir: Path) -> None:
     t = run.time
     if run.config.variant == "elements":
         panels = [
-            (
-                "elongation (mm)",
-                {s: run.qpos_of(names.ELEMENT_SLIDE.format(seg=s)) for s in SEGMENT_KEYS},
+            Panel(
+                "elongation",
+                "mm",
+                {s: run.qpos_of(names.element_slide(s)) for s in SEGMENT_KEYS},
             ),
-            (
-                "rate (mm/s)",
-                {s: run.qvel_of(names.ELEMENT_SLIDE.format(seg=s)) for s in SEGMENT_KEYS},
+            Panel(
+                "rate",
+                "mm/s",
+                {s: run.qvel_of(names.element_slide(s)) for s in SEGMENT_KEYS},
             ),
         ]
         time_series_png(
-            out_dir / "centipede_elements.png", t, panels, title="muscle elements (000 Def. 2)"
+            out_dir / "centipede_elements.png",
+            t,
+            panels,
+            title="muscle elements ([centipede] Def. 2)",
         )
         return
     tip = run.signal("tip_mm")
     panels = [
-        ("tip (mm)", {a: tip[:, i] for i, a in enumerate("xyz")}),
-        ("joint angle (rad)", {n: run.qpos_of(n) for n in names.PHI}),
-        (
-            "input length (mm)",
+        Panel("tip", "mm", {a: tip[:, i] for i, a in enumerate("xyz")}),
+        Panel("joint angle", "rad", {n: run.qpos_of(n) for n in names.PHI}),
+        Panel(
+            "input length",
+            "mm",
             {n: run.signal("input_length_mm")[:, i] for i, n in enumerate(names.INPUTS)},
         ),
-        (
-            "input tension (g mm/s^2)",
+        Panel(
+            "input tension",
+            "g mm/s^2",
             {n: run.arrays["actuator_force"][:, i] for i, n in enumerate(names.INPUTS)},
         ),
     ]
     if _is_gait(run):
         ref = run.signal("tip_ref_mm")
-        panels[0] = (
-            "tip (mm)",
+        panels[0] = Panel(
+            "tip",
+            "mm",
             {
                 **{a: tip[:, i] for i, a in enumerate("xyz")},
                 **{f"{a} ref": ref[:, i] for i, a in enumerate("xyz")},
@@ -384,30 +385,23 @@ def plots(run: RunData, out_dir: Path) -> None:
 
 
 def _loop_png(run: RunData, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     tip, ref = run.signal("tip_mm"), run.signal("tip_ref_mm")
     after = run.time >= run.config.controller.cycle_s
     pts = controllers.load_gait_points(run.config.controller.points_file)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-    for ax, (i, j, lab) in zip(axes, [(0, 1, "top: x-y"), (2, 1, "side: z-y")], strict=True):
-        ax.plot(ref[:, i], ref[:, j], "k--", lw=1, label="reference")
-        ax.plot(tip[after, i], tip[after, j], "C0", lw=1.5, label="tip (after cycle 1)")
-        ax.plot(pts[:, i], pts[:, j], "ro", label="9 loop points")
-        for k, p in enumerate(pts, start=1):
-            ax.annotate(str(k), (p[i], p[j]), textcoords="offset points", xytext=(4, 4), fontsize=8)
-        ax.set_xlabel("xyz"[i] + " (mm)")
-        ax.set_ylabel("y (mm)")
-        ax.set_title(lab)
-        ax.axis("equal")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    views = [
+        XYView(
+            paths={
+                "reference": ref[:, [i, j]],
+                "tip (after cycle 1)": tip[after][:, [i, j]],
+            },
+            reference_points={"9 loop points": pts[:, [i, j]]},
+            xlabel="xyz"[i],
+            ylabel="y",
+            title=lab,
+        )
+        for i, j, lab in [(0, 1, "top: x-y"), (2, 1, "side: z-y")]
+    ]
+    xy_path_png(path, views, unit="mm", styles={"reference": "k--", "tip (after cycle 1)": "C0"})
 
 
 def extras(run: RunData, out_dir: Path) -> None:
@@ -453,7 +447,7 @@ def extras(run: RunData, out_dir: Path) -> None:
         ax.set_ylabel("y (mm)")
         ax.grid(alpha=0.3)
     fig.colorbar(sc, ax=axes, label="T_a - T_b (g mm/s^2)")
-    fig.suptitle("static tips reachable with lev.tr.a, lev.tr.b (000 Fig. 8)")
+    fig.suptitle("static tips reachable with lev.tr.a, lev.tr.b ([centipede] Fig. 8)")
     fig.savefig(out_dir / "workspace.png", dpi=110)
     plt.close(fig)
 
@@ -466,7 +460,7 @@ WORKSPACE_GRID = 15
 
 SYSTEM = SystemEntry(
     name="centipede",
-    summary="centipede limb, 5 joints, 45 tendon muscles, 2 inputs (000_4615f409040da4ed.txt)",
+    summary="centipede limb, 5 joints, 45 tendon muscles, 2 inputs ([centipede])",
     params_cls=CentipedeParams,
     initial_cls=CentipedeInitialState,
     variants=VARIANTS,
@@ -474,7 +468,9 @@ SYSTEM = SystemEntry(
     initialize=initialize,
     controllers={
         "gait_tracking": ControllerEntry(
-            GaitConfig, controllers.make_gait, "000 Sec. 5 pipeline on the 9-point gait loop"
+            GaitConfig,
+            controllers.make_gait,
+            "[centipede] Sec. 5 pipeline on the 9-point gait loop",
         ),
         "input_lengths": ControllerEntry(
             InputLengthsConfig, controllers.make_inputs, "prescribed input shortenings (Figs. 9-10)"

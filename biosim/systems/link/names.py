@@ -10,4 +10,5 @@ COM_SLIDE = "link_com_slide"  # COM displacement n*(l - l0) (m); carries the spr
 LENGTH_COUPLING = "link_length_coupling"  # equality: link_slide = link_com_slide / n
 TIP = "link_tip"  # site at the far end B
 PIVOT = "link_pivot"  # site at the pole A
+PIVOT_MOUNT = "pivot_mount"  # drawn box holding the pole
 HINGE_MOTOR = "link_hinge_motor"  # the paper's moment M at the pole (N m)

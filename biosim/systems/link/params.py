@@ -1,8 +1,8 @@
 """Parameters of the variable-length link (SI units: m, kg, s, N).
 
-Defaults are the support thigh, link 3 of the twelve-link mechanism, as digested in
-``shared/SYSTEMS.md`` section 2.6: the rest length is implied by the paper's Table 2, the mass,
-COM ratio and inertia come from de Leva (1996) scaled to 70 kg (the paper's subject data,
+Defaults are the support thigh, link 3 of the twelve-link mechanism of [exo12] (reasons in
+README "Parameters"): the rest length is implied by the paper's Table 2, the mass,
+COM ratio and inertia come from [deleva1996] scaled to 70 kg (the paper's subject data,
 its ref. [20], are not published), and the stiffness is the start value F / dl_max.
 """
 
@@ -13,7 +13,7 @@ from typing import Annotated
 
 from pydantic import Field, Strict
 
-from biosim.config import Bool, FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
+from biosim.core.schema import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
 
 Ratio = Annotated[float, Strict(), Field(gt=0, lt=1)]
 
@@ -23,17 +23,17 @@ class LinkParams:
     """One link AB of variable length l(t), pinned at its pole A.
 
     Attributes:
-        mass_kg: m. SYSTEMS.md 2.6, link 3: 14.16 % of 70 kg (de Leva) [C].
-        rest_length_m: l0. 001 Table 2, link l3: 0.024 m / 5.09 % = 0.4715 m [D].
-        com_ratio: n, COM at n*l from A, held constant as l changes (001 Eq. 2/14).
-            SYSTEMS.md 2.6, link 3 [C].
+        mass_kg: m. Thigh, 14.16 % of 70 kg ([deleva1996]) [C].
+        rest_length_m: l0. [exo12] Table 2, link l3: 0.024 m / 5.09 % = 0.4715 m [D].
+        com_ratio: n, COM at n*l from A, held constant as l changes ([exo12] Eq. 2/14).
+            1 - 0.4095, the thigh COM 40.95 % from the hip ([deleva1996]) [C].
         inertia_com_kg_m2: I about the COM, perpendicular to the plane of motion, held
-            constant (001 typo 5: the paper's dI/dl terms are dropped on both sides).
-            SYSTEMS.md 2.6, link 3 [C].
+            constant ([exo12] Eqs. 17-18: the dI/dl terms are dropped on both sides, README).
+            m (0.329 l0)^2, the thigh's sagittal gyration ratio ([deleva1996]) [C].
         stiffness_n_per_m: k of the length spring, generalized force -k (l - l0)
-            (001 Eq. 1 with the sign corrected, SYSTEMS.md 2.4 item 4). Start value
-            F / dl_max = 550 N / 0.024 m, SYSTEMS.md 2.6 [C].
-        damping_ratio: zeta of the length mode, c = 2 zeta n sqrt(k m) on l. SYSTEMS.md 2.6 [C].
+            ([exo12] Eq. 1 with the sign corrected, README). Start value
+            F / dl_max = 550 N / 0.024 m [C] (F: the weight above the support thigh, README).
+        damping_ratio: zeta of the length mode, c = 2 zeta n sqrt(k m) on l [C].
         hinge_damping_n_m_s_per_rad: viscous damping at the pole; 0 in the paper.
         gravity_m_per_s2: g.
         pivot_height_m: height of the pole A above the floor (display only).
@@ -71,7 +71,7 @@ class LinkParams:
 
     @property
     def pole_inertia_kg_m2(self) -> float:
-        """J = I + m n^2 l0^2, the inertia about the pole at rest length (001 Eq. 6)."""
+        """J = I + m n^2 l0^2, the inertia about the pole at rest length ([exo12] Eq. 6)."""
         return self.inertia_com_kg_m2 + self.mass_kg * (self.com_ratio * self.rest_length_m) ** 2
 
 
@@ -90,20 +90,3 @@ class LinkInitialState:
     hinge_rate_deg_per_s: FiniteFloat = 0.0
     length_change_m: FiniteFloat = 0.0
     length_rate_m_per_s: FiniteFloat = 0.0
-
-
-@params_dataclass
-class HingePDConfig:
-    """PD servo of the pole moment M toward a sinusoid theta_ref = a sin(2 pi f t).
-
-    Attributes:
-        kp_n_m_per_rad, kd_n_m_s_per_rad: gains.
-        amplitude_deg, frequency_hz: reference.
-        gravity_compensation: add m g n l sin(theta) at the measured length.
-    """
-
-    kp_n_m_per_rad: NonNegativeFloat = 200.0
-    kd_n_m_s_per_rad: NonNegativeFloat = 10.0
-    amplitude_deg: FiniteFloat = 30.0
-    frequency_hz: NonNegativeFloat = 0.5
-    gravity_compensation: Bool = True

@@ -9,16 +9,21 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biosim.config import CameraConfig, SimConfig
 from biosim.core.checks import PaperCheck
 from biosim.core.controller import NoGains, make_zero_controller
-from biosim.core.plots import time_series_png
+from biosim.core.plots import Panel, time_series_png
 from biosim.core.record import RunData
+from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.link import kinematics, names
 from biosim.systems.link.builder import VARIANTS, build
-from biosim.systems.link.controllers import make_pd
-from biosim.systems.link.params import HingePDConfig, LinkInitialState, LinkParams
+from biosim.systems.link.controllers import (
+    HingePDConfig,
+    PrescribedSwingConfig,
+    make_pd,
+    make_prescribed_swing,
+)
+from biosim.systems.link.params import LinkInitialState, LinkParams
 
 # Relative energy drift allowed for the undamped, unforced link (RK4, dt = 1e-4 s). The
 # soft length coupling is the only non-conservative element; measured drift is ~2e-9.
@@ -45,9 +50,9 @@ def initialize(
         data.qvel[c.dofadr[0]] = n * initial.length_rate_m_per_s
 
 
-def signals(model: mujoco.MjModel, params: LinkParams) -> dict[str, Any]:
+def signals(model: mujoco.MjModel, params: LinkParams, variant: str) -> dict[str, Any]:
     l0 = params.rest_length_m
-    deformable = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.SLIDE) >= 0
+    deformable = variant == "deformable"
     hq = int(model.joint(names.HINGE).qposadr[0])
     sq = int(model.joint(names.SLIDE).qposadr[0]) if deformable else None
     sv = int(model.joint(names.SLIDE).dofadr[0]) if deformable else None
@@ -90,7 +95,56 @@ def _com_ratio_error(run: RunData) -> float:
     return float(np.abs(run.signal("com_ratio") - run.params.com_ratio).max())
 
 
+def _dof(run: RunData, joint: str) -> int:
+    return int(run.model.joint(joint).dofadr[0])
+
+
+def inverse_errors(run: RunData) -> dict[str, float]:
+    """Prescribed swing: inverse-dynamics M and COM axial force vs the link's equations.
+
+    The measured values are MuJoCo's ``mj_inverse`` (recorded ``actuator_force`` and
+    ``qfrc_residual``); the references are [exo12] Eqs. 17-19 (corrected, README) evaluated
+    on the recorded trajectory in :mod:`biosim.systems.link.kinematics`.
+    """
+    p, a = run.params, run.arrays
+    deformable = run.config.variant == "deformable"
+    theta, rate = _hinge(run), run.qvel_of(names.HINGE)
+    acc = a["qacc"][:, _dof(run, names.HINGE)]
+    if deformable:
+        dl, dl_rate = run.qpos_of(names.SLIDE), run.qvel_of(names.SLIDE)
+        dl_acc = a["qacc"][:, _dof(run, names.SLIDE)]
+    else:
+        dl = dl_rate = dl_acc = np.zeros_like(theta)
+    moment = kinematics.required_hinge_moment(
+        p, theta, rate, acc, dl, dl_rate, p.end_mass_kg if deformable else 0.0
+    )
+    motor = run.model.actuator(names.HINGE_MOTOR).id
+    out = {
+        "hinge_moment_peak_n_m": float(np.abs(moment).max()),
+        "hinge_moment_max_error_n_m": float(np.abs(a["actuator_force"][:, motor] - moment).max()),
+        "hinge_reaction_force_peak_n": float(
+            np.linalg.norm(
+                a["joint_reaction_world"][:, run.model.joint(names.HINGE).id, :3], axis=1
+            ).max()
+        ),
+    }
+    out["hinge_moment_max_error_fraction"] = out["hinge_moment_max_error_n_m"] / max(
+        out["hinge_moment_peak_n_m"], 1e-300
+    )
+    if deformable:
+        axial = kinematics.required_com_axial_force(p, theta, rate, dl, dl_rate, dl_acc)
+        res = a["qfrc_residual"][:, _dof(run, names.COM_SLIDE)]
+        out["com_axial_force_peak_n"] = float(np.abs(axial).max())
+        out["com_axial_force_max_error_n"] = float(np.abs(res - axial).max())
+        out["com_axial_force_max_error_fraction"] = out["com_axial_force_max_error_n"] / max(
+            out["com_axial_force_peak_n"], 1e-300
+        )
+    return out
+
+
 def metrics(run: RunData) -> dict[str, float]:
+    if run.config.controller_name == "prescribed_swing":
+        return inverse_errors(run)
     theta = _hinge(run)
     length = run.signal("link_length_m")
     l0 = run.params.rest_length_m
@@ -130,10 +184,42 @@ def _is_uniform_rod(p: LinkParams) -> bool:
     )
 
 
+def _prescribed(cfg: Any) -> bool:
+    return cfg.controller_name == "prescribed_swing"
+
+
+#: Inverse dynamics vs the equations of motion, relative to the peak: the 1e-9 kg m^2 marker
+#: inertias and the soft length coupling are all that separate them (measured ~1e-6).
+INVERSE_TOL = 1e-4
+
 PAPER_CHECKS = (
     PaperCheck(
+        name="inverse_hinge_moment",
+        source="[exo12] Eqs. 17-19 (corrected, README)",
+        description="max |M from mj_inverse - M from the equation of motion| / peak M",
+        unit="-",
+        paper_value=0.0,
+        tolerance=INVERSE_TOL,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="hinge_moment_max_error_fraction",
+        applies=_prescribed,
+    ),
+    PaperCheck(
+        name="inverse_com_axial_force",
+        source="[exo12] Eq. 18 (corrected, README): radial equation of the COM",
+        description="max |COM-slide force from mj_inverse - equation| / peak force",
+        unit="-",
+        paper_value=0.0,
+        tolerance=INVERSE_TOL,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="com_axial_force_max_error_fraction",
+        applies=lambda cfg: _prescribed(cfg) and cfg.variant == "deformable",
+    ),
+    PaperCheck(
         name="rigid_period",
-        source="001 Eqs. 19-21 (compound pendulum, exact amplitude)",
+        source="[exo12] Eqs. 19-21 (compound pendulum, exact amplitude)",
         description="period of the rigid link vs 4 sqrt(J/(m g n l0)) K(sin^2(a/2))",
         unit="s",
         tolerance=0.005,
@@ -150,7 +236,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="uniform_rod_omega",
-        source="001 Eq. 21 (omega = sqrt(3g/2l))",
+        source="[exo12] Eq. 21 (omega = sqrt(3g/2l))",
         description="small-swing period of a rigid uniform rod vs 2 pi / omega",
         unit="s",
         tolerance=0.005,
@@ -169,7 +255,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="deformable_period_vs_rigid",
-        source="001 Sec. II.B (variable length vs Eq. 21 rigid)",
+        source="[exo12] Sec. II.B (variable length vs Eq. 21 rigid)",
         description="period of the deformable link vs the rigid link's exact period",
         unit="s",
         tolerance=0.01,
@@ -182,7 +268,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="static_extension",
-        source="001 Eq. 18 at rest (k (l - l0) = m g n)",
+        source="[exo12] Eq. 18 at rest (k (l - l0) = m g n)",
         description="settled length change hanging under gravity vs n m g / k",
         unit="m",
         tolerance=0.001,
@@ -198,7 +284,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="energy_conservation",
-        source="001 Eqs. 16-18 (no damping, M = 0: T + Pi + k dl^2/2 constant)",
+        source="[exo12] Eqs. 16-18 (no damping, M = 0: T + Pi + k dl^2/2 constant)",
         description="(max E - min E) / max kinetic energy over the run",
         unit="-",
         paper_value=0.0,
@@ -210,7 +296,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="com_ratio_constant",
-        source="001 Eq. 14 (COM at n l, n constant)",
+        source="[exo12] Eq. 14 (COM at n l, n constant)",
         description="largest |COM distance / length - n| over the run, relative to n",
         unit="-",
         paper_value=0.0,
@@ -227,10 +313,11 @@ def plots(run: RunData, out_dir: Path) -> None:
     t = run.time
     l0 = run.params.rest_length_m
     panels = [
-        ("hinge angle (deg)", {"theta": np.degrees(_hinge(run))}),
-        ("l - l0 (mm)", {"dl": 1e3 * (run.signal("link_length_m") - l0)}),
-        (
-            "energy (J)",
+        Panel("hinge angle", "deg", {"theta": np.degrees(_hinge(run))}),
+        Panel("l - l0", "mm", {"dl": 1e3 * (run.signal("link_length_m") - l0)}),
+        Panel(
+            "energy",
+            "J",
             {
                 "kinetic": run.signal("kinetic_energy_j"),
                 "potential": run.signal("potential_energy_j"),
@@ -243,7 +330,7 @@ def plots(run: RunData, out_dir: Path) -> None:
 
 SYSTEM = SystemEntry(
     name="link",
-    summary="variable-length link on a fixed pivot (001_887539c6ddafb82a.txt, Sec. II.B)",
+    summary="variable-length link on a fixed pivot ([exo12] Sec. II.B)",
     params_cls=LinkParams,
     initial_cls=LinkInitialState,
     variants=VARIANTS,
@@ -252,6 +339,11 @@ SYSTEM = SystemEntry(
     controllers={
         "zero": ControllerEntry(NoGains, make_zero_controller, "M = 0: the free swing"),
         "hinge_pd": ControllerEntry(HingePDConfig, make_pd, "PD servo of M to a sinusoid"),
+        "prescribed_swing": ControllerEntry(
+            PrescribedSwingConfig,
+            make_prescribed_swing,
+            "prescribed motion: imposed swing, M and axial force by inverse dynamics",
+        ),
     },
     default_controller="zero",
     sim_defaults=SimConfig(duration_s=5.0, timestep_s=1e-4, ctrl_dt_s=1e-3, integrator="RK4"),

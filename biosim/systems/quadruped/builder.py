@@ -1,4 +1,4 @@
-"""MjSpec builder of the C-leg quadruped (003 Table 2, SYSTEMS.md 4.7 option A).
+"""MjSpec builder of the C-leg quadruped ([cleg] Table 2; a rigid rolling arc, README).
 
 Frame: x forward, z up, the robot in the x-z plane; every hinge turns about -y, so a positive
 angle is counter-clockwise in a side view with x to the right (the thesis's sign). The ground is
@@ -27,6 +27,7 @@ import mujoco
 import numpy as np
 
 from biosim.core import spec_utils
+from biosim.core.contact import ContactGroups
 from biosim.errors import BuildError
 from biosim.systems.quadruped import kinematics, names
 from biosim.systems.quadruped.params import QuadrupedParams
@@ -49,7 +50,18 @@ def lump(variant: str) -> int:
 
 
 def legs(variant: str) -> tuple[str, ...]:
+    """Model legs of ``variant`` in builder order."""
     return names.PLANAR_LEGS if variant == "planar" else names.SPATIAL_LEGS
+
+
+def contact_groups(params: QuadrupedParams, variant: str) -> ContactGroups:
+    """One contact group per model leg (its C's arc capsules) and one for the trunk box."""
+    groups = {
+        leg: tuple(names.arc_geom(leg, j) for j in range(params.n_arc_capsules))
+        for leg in legs(variant)
+    }
+    groups[names.TRUNK] = (names.TRUNK_GEOM,)
+    return ContactGroups(groups=groups, ground=(names.FLOOR,), cop_groups=legs(variant))
 
 
 def build(params: QuadrupedParams, variant: str = "planar") -> mujoco.MjSpec:
@@ -78,7 +90,7 @@ def build(params: QuadrupedParams, variant: str = "planar") -> mujoco.MjSpec:
 
     n = lump(variant)
     trunk = spec.worldbody.add_body(name=names.TRUNK)
-    trunk.info = "quadruped.builder: the body (003 Table 2 M, I)"
+    trunk.info = "quadruped.builder: the body ([cleg] Table 2 M, I)"
     half_w = 0.06 if variant == "planar" else p.hip_half_width_m + 0.03
     ixx = p.body_mass_kg * ((2 * half_w) ** 2 + (2 * _TRUNK_HALF[1]) ** 2) / 12.0
     spec_utils.set_inertia(
@@ -139,7 +151,7 @@ def _add_leg(
         type=mujoco.mjtJoint.mjJNT_HINGE,
         axis=_AXIS,
         damping=n * p.joint_damping_n_m_s_per_rad,
-    ).info = f"quadruped.builder: hip of leg {leg} (003 theta1/theta3)"
+    ).info = f"quadruped.builder: hip of leg {leg} ([cleg] theta1/theta3)"
     link1.add_geom(
         name=names.link1_geom(leg),
         type=mujoco.mjtGeom.mjGEOM_CAPSULE,
@@ -157,7 +169,7 @@ def _add_leg(
         type=mujoco.mjtJoint.mjJNT_HINGE,
         axis=_AXIS,
         damping=n * p.joint_damping_n_m_s_per_rad,
-    ).info = f"quadruped.builder: knee of leg {leg} (003 theta2/theta4)"
+    ).info = f"quadruped.builder: knee of leg {leg} ([cleg] theta2/theta4)"
     mount.add_site(name=names.knee_site(leg), size=[0.015, 0, 0], rgba=[1, 0.3, 0.2, 1])
     _add_c(spec, mount, leg, n, p, slide=True)
     for motor, joint, limit in (
@@ -260,16 +272,16 @@ def build_roll_rig(params: QuadrupedParams) -> mujoco.MjSpec:
     """
     p = params
     spec = _rig_spec(p, "quadruped_roll_rig", [0, 0, -p.gravity_m_per_s2], p.friction)
-    holder = spec.worldbody.add_body(name="rig_holder", pos=[0, 0, p.c_leg_radius_m])
+    holder = spec.worldbody.add_body(name=names.RIG_HOLDER, pos=[0, 0, p.c_leg_radius_m])
     spec_utils.set_inertia(holder, _TINY_MASS, [0, 0, 0], [_TINY_INERTIA] * 3)
     for jname, jtype, axis in (
-        ("rig_x", mujoco.mjtJoint.mjJNT_SLIDE, [1.0, 0.0, 0.0]),
-        ("rig_z", mujoco.mjtJoint.mjJNT_SLIDE, [0.0, 0.0, 1.0]),
-        ("rig_pitch", mujoco.mjtJoint.mjJNT_HINGE, _AXIS),
+        (names.RIG_X, mujoco.mjtJoint.mjJNT_SLIDE, [1.0, 0.0, 0.0]),
+        (names.RIG_Z, mujoco.mjtJoint.mjJNT_SLIDE, [0.0, 0.0, 1.0]),
+        (names.RIG_PITCH, mujoco.mjtJoint.mjJNT_HINGE, _AXIS),
     ):
         holder.add_joint(name=jname, type=jtype, axis=axis)
     # Shift the C so that its centre sits at the holder origin (C frame is at the knee).
-    mount = holder.add_body(name="rig_mount", pos=[0, 0, p.c_leg_radius_m])
+    mount = holder.add_body(name=names.RIG_MOUNT, pos=[0, 0, p.c_leg_radius_m])
     spec_utils.set_inertia(mount, _TINY_MASS, [0, 0, 0], [_TINY_INERTIA] * 3)
     _add_c(spec, mount, "rig", 1, p, slide=False)
     return spec
@@ -293,11 +305,11 @@ def build_leg_rig(
     )
     alpha = -2.0 * psi_rad
     carriage = spec.worldbody.add_body(
-        name="rig_carriage", pos=[0, 0, r * (1 + math.cos(alpha)) + 1e-4]
+        name=names.RIG_CARRIAGE, pos=[0, 0, r * (1 + math.cos(alpha)) + 1e-4]
     )
     spec_utils.set_inertia(carriage, load_kg, [0, 0, 0], [0.01] * 3)
-    carriage.add_joint(name="rig_x", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1.0, 0.0, 0.0])
-    carriage.add_joint(name="rig_z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
+    carriage.add_joint(name=names.RIG_X, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1.0, 0.0, 0.0])
+    carriage.add_joint(name=names.RIG_Z, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
     carriage.add_site(name=names.knee_site("rig"), size=[0.015, 0, 0])
     quat = [math.cos(alpha / 2), 0.0, -math.sin(alpha / 2), 0.0]
     _add_c(spec, carriage, "rig", 1, p, slide=True, quat=quat)

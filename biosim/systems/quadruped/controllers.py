@@ -1,6 +1,6 @@
-"""The four-phase bounding controller of 003 Sec. 2.1 / 3.3, closed-loop.
+"""The four-phase bounding controller of [cleg] Sec. 2.1 / 3.3, closed-loop.
 
-Phases (003 Fig. 2.1): back stance -> flight -> front stance -> flight. Switches come from
+Phases ([cleg] Fig. 2.1): back stance -> flight -> front stance -> flight. Switches come from
 contact and leg state, never from a clock:
 
 * stance -> flight when the stance pair has lost ground contact for ``debounce_steps`` control
@@ -34,7 +34,8 @@ import math
 import mujoco
 import numpy as np
 
-from biosim.config import (
+from biosim.core.contact import ContactReader
+from biosim.core.schema import (
     FiniteFloat,
     NonNegativeFloat,
     PositiveFloat,
@@ -42,12 +43,13 @@ from biosim.config import (
     params_dataclass,
 )
 from biosim.systems.quadruped import kinematics, names
+from biosim.systems.quadruped.builder import contact_groups
 from biosim.systems.quadruped.builder import legs as model_legs
 from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedParams
 
 
 class Phase(enum.IntEnum):
-    """Bounding phases in their 003 order."""
+    """Bounding phases in their [cleg] Sec. 2.1 order."""
 
     BACK_STANCE = 0
     FLIGHT_AFTER_BACK = 1
@@ -87,7 +89,7 @@ class StanceGains:
 
 @params_dataclass
 class SwingGains:
-    """PD gains of the legs in the air (SYSTEMS.md 4.6: Kp 100, Kd 2), per physical leg.
+    """PD gains of the legs in the air ([C]: Kp 100, Kd 2), per physical leg.
 
     Attributes:
         hip_kp_n_m_per_rad, hip_kd_n_m_s_per_rad, knee_kp_n_m_per_rad, knee_kd_n_m_s_per_rad.
@@ -121,7 +123,7 @@ class BoundConfig:
     Attributes:
         target_speed_m_per_s: v_des along the slope.
         speed_gain_s: k_v of the foot placement x_f = v T_s / 2 + k_v (v - v_des) (m per m/s).
-        lift_off_psi_rad: a stance ends when its psi passes this (003 Table 2 sweep end).
+        lift_off_psi_rad: a stance ends when its psi passes this ([cleg] Table 2 sweep end).
         max_touchdown_angle_rad: bound of link 1's placement angle to the slope normal.
         stance_time_init_s: T_s of the placement before a stance has been measured.
         debounce_steps: control steps without contact that end a stance.
@@ -188,17 +190,13 @@ class BoundingController:
         self._a_hip = np.array([act(names.hip_motor(g)) for g in self.legs])
         self._a_knee = np.array([act(names.knee_motor(g)) for g in self.legs])
         self._a_k = np.array([act(names.stiffness_actuator(g)) for g in self.legs])
-        # geom -> group of the leg whose arc it is (-1: not an arc)
-        self._geom_group = np.full(model.ngeom, -1, dtype=int)
-        for i, leg in enumerate(self.legs):
-            for j in range(p.n_arc_capsules):
-                self._geom_group[model.geom(names.arc_geom(leg, j)).id] = self.group[i]
-        self._floor = model.geom(names.FLOOR).id
+        # Contact groups: one per leg (rows 0..n_legs-1, builder order), then the trunk.
+        self._contact_reader = ContactReader(model, contact_groups(p, variant))
+        self._n_legs = len(self.legs)
         self._trunk = model.body(names.TRUNK).id
         self._lever = p.link1_length_m + p.c_leg_radius_m  # hip to C centre at knee = 0
         self._hip_max = p.hip_torque_max_n_m
         self._knee_max = p.knee_torque_max_n_m
-        self._dt = model.opt.timestep
         self._group_legs = [np.flatnonzero(self.group == g) for g in (0, 1)]
         self._vel6 = np.zeros(6)
 
@@ -217,16 +215,12 @@ class BoundingController:
 
     # -- observation -------------------------------------------------------------------
     def _contacts(self, data: mujoco.MjData) -> np.ndarray:
+        """Ground contact per leg pair (back, front): any leg of the pair touches the floor."""
         out = np.zeros(2, dtype=bool)
         if data.ncon == 0:
             return out
-        # One array read instead of a Python loop over contact structs (the controller runs
-        # every physics step).
-        pairs = data.contact.geom[: data.ncon]
-        other = np.where(pairs[:, 0] == self._floor, pairs[:, 1], pairs[:, 0])
-        on_floor = (pairs == self._floor).any(axis=1)
-        groups = self._geom_group[other[on_floor]]
-        out[groups[groups >= 0]] = True
+        leg_contact = self._contact_reader.in_contact(data)[: self._n_legs]
+        out[self.group[leg_contact]] = True
         return out
 
     def _body_state(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float, float]:

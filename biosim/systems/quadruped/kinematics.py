@@ -1,4 +1,4 @@
-"""Closed forms of the C-leg (003 Sec. 2.2, SYSTEMS.md 4.3): geometry and the stiffness law."""
+"""Closed forms of the C-leg ([cleg] Sec. 2.2): geometry and the stiffness law."""
 
 from __future__ import annotations
 
@@ -7,20 +7,20 @@ import warnings
 
 import numpy as np
 
-from biosim.systems.quadruped.params import QuadrupedParams
+from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedParams
 
 
 def chord_length(params: QuadrupedParams, psi_rad: float) -> float:
-    """Knee-to-contact chord of the uncompressed C: 2 r_l cos(psi) (Thales, SYSTEMS.md 4.3)."""
+    """Knee-to-contact chord of the uncompressed C: 2 r_l cos(psi) (Thales; derived, see README)."""
     return 2.0 * params.c_leg_radius_m * math.cos(psi_rad)
 
 
 def stiffness_factor(params: QuadrupedParams, psi_rad: float) -> float:
     """k_eff(psi) / k, the C's own stiffness variation (appendage factor excluded).
 
-    ``consistent``: cos(c psi) (SYSTEMS.md 4.6). ``as_published``: cos(C (psi + psi0)) of the
-    003 back-stance Lagrangian, clamped at 0 because it turns negative inside the sweep
-    (SYSTEMS.md 4.4 item 1); :func:`check_published_law` warns about it once per model.
+    ``consistent``: cos(c psi) [C]. ``as_published``: cos(C (psi + psi0)) of the
+    [cleg] Sec. 2.2 back-stance Lagrangian, clamped at 0 because it turns negative inside the sweep
+    (derived, see README); :func:`check_published_law` warns about it once per model.
     """
     if params.stiffness_law == "consistent":
         return math.cos(params.consistent_law_c * psi_rad)
@@ -45,7 +45,7 @@ def slide_stiffness_factor(params: QuadrupedParams, psi_rad: float, appendage: f
 
 def check_published_law(params: QuadrupedParams) -> float:
     """Warn when the printed law is negative inside the stance sweep; return its minimum."""
-    psi = np.linspace(-0.8722, 0.8722, 2001)
+    psi = np.linspace(-PSI_RANGE_RAD, PSI_RANGE_RAD, 2001)
     raw = np.cos(params.published_law_c * (psi + params.published_law_psi0_rad))
     lowest = float(raw.min())
     if params.stiffness_law == "as_published" and lowest < 0:
@@ -68,7 +68,7 @@ def home_body_position(
     psi: float = 0.0,
     incline: float = 0.0,
 ) -> tuple[float, float]:
-    """Body COM from the back toe, 003 back-stance position formula (SYSTEMS.md 4.3).
+    """Body COM from the back toe, [cleg] Sec. 2.2 back-stance position formula.
 
     X_b = L cos(a) + l1 sin(theta1 - a) - 2 r cos(psi) sin(theta2 - theta1 + a),
     Y_b = L sin(a) + l1 cos(theta1 - a) + 2 r cos(psi) cos(theta2 - theta1 + a),
@@ -97,7 +97,7 @@ def contact_geometry(
 
     The contact point P is the circle's point nearest the plane: centre - r n. psi is the
     chord's angle from the plane normal, negative while the knee is behind P (touchdown) and
-    positive after it has vaulted over (lift-off), as in 003 Table 2's -0.8722 .. +0.8722.
+    positive after it has vaulted over (lift-off), as in [cleg] Table 2's -0.8722 .. +0.8722.
 
     Args:
         knee, centre: world positions (3,) of the knee and the C's centre.

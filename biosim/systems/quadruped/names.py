@@ -1,12 +1,12 @@
 """MJCF element names of the C-leg quadruped (used by builder, controllers, tests and configs).
 
-Planar legs are ``back``/``front`` (each lumps a leg pair, 003 Sec. 2.1); spatial legs are
+Planar legs are ``back``/``front`` (each lumps a leg pair, [cleg] Sec. 2.1); spatial legs are
 ``hl``/``hr`` (hind pair) and ``fl``/``fr`` (front pair).
 """
 
 MODEL = "quadruped"
 FLOOR = "floor"
-TRUNK = "trunk"  # the body (003 Table 2: M, I)
+TRUNK = "trunk"  # the body ([cleg] Table 2: M, I)
 TRUNK_GEOM = "trunk_geom"  # box; touching the floor counts as a fall
 ROOT_X = "root_x"  # planar root: slide along world x (m)
 ROOT_Z = "root_z"  # planar root: slide along world z (m)
@@ -34,7 +34,7 @@ def link1(leg: str) -> str:
 
 
 def hip(leg: str) -> str:
-    """Hip hinge: link 1 relative to the body, + counter-clockwise (003 theta1/theta3)."""
+    """Hip hinge: link 1 relative to the body, + counter-clockwise ([cleg] theta1/theta3)."""
     return f"hip_{leg}"
 
 
@@ -68,12 +68,12 @@ def link1_geom(leg: str) -> str:
 
 
 def hip_motor(leg: str) -> str:
-    """Hip torque (003 tau1/tau3), N m per physical leg."""
+    """Hip torque ([cleg] tau1/tau3), N m per physical leg."""
     return f"hip_{leg}_motor"
 
 
 def knee_motor(leg: str) -> str:
-    """Knee torque on the C-link (003 tau2/tau4), N m per physical leg."""
+    """Knee torque on the C-link ([cleg] tau2/tau4), N m per physical leg."""
     return f"knee_{leg}_motor"
 
 
@@ -103,3 +103,12 @@ def rim_site(leg: str) -> str:
     so psi depends on the C's orientation only, not on the chord compression.
     """
     return f"c_leg_rim_{leg}"
+
+
+# Test rigs (``builder.build_roll_rig``, ``builder.build_leg_rig``), not part of the robot.
+RIG_HOLDER = "rig_holder"
+RIG_MOUNT = "rig_mount"
+RIG_CARRIAGE = "rig_carriage"
+RIG_X = "rig_x"
+RIG_Z = "rig_z"
+RIG_PITCH = "rig_pitch"

@@ -1,8 +1,8 @@
 """Parameters of the C-leg quadruped (SI units: m, kg, s, N).
 
-Physical defaults are 003 Table 2 (cited there to its ref. [10]); the choices the thesis does
-not make are SYSTEMS.md 4.6 [C] and are marked so. A *planar* leg lumps the leg pair of the
-bound (003 Sec. 2.1: the front legs move together and so do the hind legs; its mass terms carry
+Physical defaults are [cleg] Table 2 (cited there to its ref. [10]); the choices the thesis
+does not make are marked [C] (reasons in README). A *planar* leg lumps the leg pair of the
+bound ([cleg] Sec. 2.1: the front legs move together and so do the hind legs; its mass terms carry
 4 m1 + 4 m2), so it has twice the mass, inertia and stiffness of one physical leg and its
 motors twice the torque; a *spatial* leg is one physical leg. The same values drive both.
 """
@@ -14,11 +14,11 @@ from typing import Annotated, Literal
 
 from pydantic import Field, Strict
 
-from biosim.config import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
+from biosim.core.schema import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
 
 PositiveInt = Annotated[int, Strict(), Field(gt=2, le=64)]
 
-#: 003 Table 2: psi runs -0.8722 .. +0.8722 rad each cycle (Table 1: psi(0) = -0.8722).
+#: [cleg] Table 2: psi runs -0.8722 .. +0.8722 rad each cycle (Table 1: psi(0) = -0.8722).
 PSI_RANGE_RAD = 0.8722
 
 
@@ -27,40 +27,40 @@ class QuadrupedParams:
     """The robot, its C-legs and the ground.
 
     Attributes:
-        body_mass_kg: M. 003 Table 2.
-        body_pitch_inertia_kg_m2: I about the pitch axis. 003 Table 2.
-        hip_spacing_m: 2L, hip to hip; the body COM is midway (L = 0.4 m). 003 Table 2.
+        body_mass_kg: M. [cleg] Table 2.
+        body_pitch_inertia_kg_m2: I about the pitch axis. [cleg] Table 2.
+        hip_spacing_m: 2L, hip to hip; the body COM is midway (L = 0.4 m). [cleg] Table 2.
         hip_half_width_m: lateral half distance of the spatial hips [C: the thesis is planar].
-        link1_length_m: l1. 003 Table 2.
-        link1_mass_kg: m1, COM at l1/2 [C]. 003 Table 2.
-        link1_inertia_kg_m2: I1 about its COM. 003 Table 2.
-        c_leg_radius_m: r_l of the C. 003 Table 2 (l2 = 2 r_l = 0.325 m).
-        c_leg_mass_kg: m2, at the arc centroid [C]. 003 Table 2.
-        c_leg_inertia_kg_m2: I2 about its COM. 003 Table 2.
+        link1_length_m: l1. [cleg] Table 2.
+        link1_mass_kg: m1, COM at l1/2 [C]. [cleg] Table 2.
+        link1_inertia_kg_m2: I1 about its COM. [cleg] Table 2.
+        c_leg_radius_m: r_l of the C. [cleg] Table 2 (l2 = 2 r_l = 0.325 m).
+        c_leg_mass_kg: m2, at the arc centroid [C]. [cleg] Table 2.
+        c_leg_inertia_kg_m2: I2 about its COM. [cleg] Table 2.
         c_leg_arc_half_angle_rad: half the central angle of the arc, centred opposite the
-            knee. 2 * 0.8722 covers the Table 2 psi range exactly (SYSTEMS.md 4.3); 0.1 rad
+            knee. 2 * 0.8722 covers the Table 2 psi range exactly (derived; see README); 0.1 rad
             of margin each side [C].
         n_arc_capsules: capsules along the arc (polygon error < 0.2 % of the rolling radius).
         arc_capsule_radius_m: tube radius of the arc; the capsule axes lie on r_l minus it, so
             the rolling surface is at r_l.
-        friction: mu, sliding friction of every contact. 003 Table 2.
-        incline_rad: theta_p, ground slope rising along +x. 003 Sec. 3.3.
-        leg_stiffness_n_per_m: k of one physical leg along its chord. 003 Table 2.
+        friction: mu, sliding friction of every contact. [cleg] Table 2.
+        incline_rad: theta_p, ground slope rising along +x. [cleg] Sec. 3.3.
+        leg_stiffness_n_per_m: k of one physical leg along its chord. [cleg] Table 2.
         stiffness_law: ``consistent`` (default): k_eff = k cos(c psi), positive over the whole
-            stance (SYSTEMS.md 4.6); ``as_published``: k cos(C (psi + psi0)) with C = 10,
-            clamped at 0 (it is negative over much of the sweep, SYSTEMS.md 4.4 item 1).
+            stance [C]; ``as_published``: k cos(C (psi + psi0)) with C = 10,
+            clamped at 0 (it is negative over much of the sweep; derived, see README).
         consistent_law_c: c of the consistent law; c < pi / (2 * 0.8722) keeps k_eff > 0 [C].
-        published_law_c: C of the printed law. 003 Table 2.
-        published_law_psi0_rad: psi0 of the printed law; never given a number (SYSTEMS.md 4.4
-            item 2); 0 makes the law even in psi [C].
+        published_law_c: C of the printed law. [cleg] Table 2.
+        published_law_psi0_rad: psi0 of the printed law; never given a number in [cleg];
+            0 makes the law even in psi [C].
         appendage_min, appendage_max: range of the sliding appendage, as the factor it
             multiplies k_eff by [C: the thesis gives the mechanism, no numbers].
         chord_travel_m: largest chord compression before the slide's hard stop [C].
-        chord_damping_n_s_per_m: viscous damping of one physical leg's chord (zeta ~ 0.1,
-            SYSTEMS.md 4.6) [C].
-        joint_damping_n_m_s_per_rad: hip and knee damping per physical leg (SYSTEMS.md 4.6).
+        chord_damping_n_s_per_m: viscous damping of one physical leg's chord (zeta ~ 0.1;
+            see README) [C].
+        joint_damping_n_m_s_per_rad: hip and knee damping per physical leg [C].
         hip_torque_max_n_m, knee_torque_max_n_m: motor limits per physical leg [C: the thesis
-            gives none; SYSTEMS.md 4.6 suggests +-40 N m]. Sized from the load the bound puts
+            gives none; first guess +-40 N m]. Sized from the load the bound puts
             on the knee: a pair carries the body only during its own ~0.07 s stance of a
             ~0.35 s stride, so a back leg sees ~370 N on average in stance and ~750 N at the
             90th percentile (measured, planar); the C standing at psi takes that load on the
@@ -71,7 +71,7 @@ class QuadrupedParams:
             +-40 N m the knee saturates for 91 % of back stance and the bound does not exceed
             ~8.7 m in 10 s (README). ~100 N m peak at the joint is the class of motor that
             quadrupeds of this mass carry.
-        contact_timeconst_s: solref time constant of the ground contact (SYSTEMS.md 4.6).
+        contact_timeconst_s: solref time constant of the ground contact [C].
         gravity_m_per_s2: g.
     """
 
@@ -122,22 +122,22 @@ class QuadrupedParams:
 
     @property
     def half_spacing_m(self) -> float:
-        """L, hip to body COM (003 Table 2: 2L = 0.8 m)."""
+        """L, hip to body COM ([cleg] Table 2: 2L = 0.8 m)."""
         return 0.5 * self.hip_spacing_m
 
     @property
     def leg_length_m(self) -> float:
-        """Hip to ground at the home pose: l1 + 2 r_l (0.65 m, 003 Sec. 3.3)."""
+        """Hip to ground at the home pose: l1 + 2 r_l (0.65 m, [cleg] Sec. 3.3)."""
         return self.link1_length_m + 2.0 * self.c_leg_radius_m
 
 
 @params_dataclass
 class QuadrupedInitialState:
-    """Initial state, relative to the slope (003 Table 1, read as SYSTEMS.md 4.2).
+    """Initial state, relative to the slope ([cleg] Table 1; see README "Initial state").
 
     Table 1 gives every angle 0: the home pose, body parallel to the slope, links 1
     perpendicular to it, both C's standing on their mid-arc (psi = 0), body COM 0.40 m ahead of
-    and 0.65 m above the back toe (003 Sec. 3.3). Table 1's psi = -0.8722 is the start of the
+    and 0.65 m above the back toe ([cleg] Sec. 3.3). Table 1's psi = -0.8722 is the start of the
     stance sweep; with a rolling C it cannot hold at the same time as the home pose (the chord
     is at psi from the ground normal), so the home pose wins (README "Initial state").
 

@@ -9,12 +9,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biosim.config import CameraConfig, SimConfig
 from biosim.core.checks import PaperCheck
+from biosim.core.contact import ContactReader
 from biosim.core.record import RunData
+from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.quadruped import kinematics, names
-from biosim.systems.quadruped.builder import VARIANTS, build
+from biosim.systems.quadruped.builder import VARIANTS, build, contact_groups
 from biosim.systems.quadruped.builder import legs as model_legs
 from biosim.systems.quadruped.controllers import BoundConfig, Phase, make_bound
 from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedInitialState, QuadrupedParams
@@ -28,7 +29,7 @@ def initialize(
     variant: str,
     rng: np.random.Generator,
 ) -> None:
-    """Home pose on the slope, the back toe at the world origin (003 Sec. 3.3, Table 1)."""
+    """Home pose on the slope, the back toe at the world origin ([cleg] Sec. 3.3, Table 1)."""
     p, ini = params, initial
     normal, tangent = kinematics.slope_frame(p.incline_rad)
     com = p.half_spacing_m * tangent + (p.leg_length_m + ini.clearance_m) * normal
@@ -63,31 +64,20 @@ def _leg_ids(model: mujoco.MjModel, leg: str) -> tuple[int, int]:
     return model.site(names.rim_site(leg)).id, model.site(names.centre_site(leg)).id
 
 
-def signals(model: mujoco.MjModel, params: QuadrupedParams) -> dict[str, Any]:
+def signals(model: mujoco.MjModel, params: QuadrupedParams, variant: str) -> dict[str, Any]:
     """Body pose in slope coordinates, per-leg psi/chord/contact, trunk contact, motor power."""
     p = params
-    variant = (
-        "planar"
-        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.ROOT_X) >= 0
-        else "spatial"
-    )
     legs = model_legs(variant)
     normal, tangent = kinematics.slope_frame(p.incline_rad)
     trunk = model.body(names.TRUNK).id
-    trunk_geom = model.geom(names.TRUNK_GEOM).id
-    floor = model.geom(names.FLOOR).id
     sites = [_leg_ids(model, leg) for leg in legs]
     slide_q = [int(model.joint(names.chord_slide(leg)).qposadr[0]) for leg in legs]
-    leg_of_geom = np.full(model.ngeom, -1, dtype=int)
-    for i, leg in enumerate(legs):
-        for j in range(p.n_arc_capsules):
-            leg_of_geom[model.geom(names.arc_geom(leg, j)).id] = i
+    reader = ContactReader(model, contact_groups(p, variant))  # rows: legs, then the trunk
     motors = np.array(
         [model.actuator(names.hip_motor(leg)).id for leg in legs]
         + [model.actuator(names.knee_motor(leg)).id for leg in legs]
     )
     springs = np.array([model.actuator(names.stiffness_actuator(leg)).id for leg in legs])
-    force6 = np.zeros(6)
 
     def psi(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
         return np.array(
@@ -104,22 +94,11 @@ def signals(model: mujoco.MjModel, params: QuadrupedParams) -> dict[str, Any]:
         return np.array([d.qpos[q] for q in slide_q]) * np.cos(ps)
 
     def normal_force(m: mujoco.MjModel, d: mujoco.MjData) -> np.ndarray:
-        out = np.zeros(len(legs))
-        for k in range(d.ncon):
-            c = d.contact[k]
-            other = c.geom2 if c.geom1 == floor else (c.geom1 if c.geom2 == floor else -1)
-            if other >= 0 and leg_of_geom[other] >= 0:
-                mujoco.mj_contactForce(m, d, k, force6)
-                out[leg_of_geom[other]] += force6[0]
-        return out
+        # Normal ground reaction of each leg's C (along each contact's normal).
+        return reader.normal_forces(d)[: len(legs)]
 
     def trunk_contact(m: mujoco.MjModel, d: mujoco.MjData) -> float:
-        return float(
-            any(
-                d.contact[k].geom1 == trunk_geom or d.contact[k].geom2 == trunk_geom
-                for k in range(d.ncon)
-            )
-        )
+        return float(reader.in_contact(d)[len(legs)])
 
     def pitch(m: mujoco.MjModel, d: mujoco.MjData) -> float:
         R = d.xmat[trunk].reshape(3, 3)
@@ -297,12 +276,12 @@ def metrics(run: RunData) -> dict[str, Any]:
 
 # --- paper checks ------------------------------------------------------------------------
 
-#: 003 Sec. 3.3: "the body travels about 15 m in 10 s"; the issue's hard floor is 12 m.
+#: [cleg] Sec. 3.3: "the body travels about 15 m in 10 s"; our hard floor is 12 m [C].
 PAPER_DISTANCE_M = 15.0
 DISTANCE_FLOOR_M = 12.0
-#: A fall: body pitch beyond +-0.6 rad relative to the slope (issue), or body-ground contact.
+#: A fall: body pitch beyond +-0.6 rad relative to the slope [C], or body-ground contact.
 FALL_PITCH_RAD = 0.6
-#: D5 (loose): body height about 0.65 m above the stance toe, +-0.05 m.
+#: Loose check [C]: body height about 0.65 m above the stance toe ([cleg] Sec. 3.3), +-0.05 m.
 HEIGHT_TOL_M = 0.05
 
 
@@ -358,7 +337,7 @@ def _mean_psi_sweep(run: RunData) -> float:
 PAPER_CHECKS = (
     PaperCheck(
         name="home_com_along_slope",
-        source="003 Sec. 3.3 / Table 2 (X = L = 0.4 m from the back toe)",
+        source="[cleg] Sec. 3.3 / Table 2 (X = L = 0.4 m from the back toe)",
         description="body COM ahead of the back toe at the home pose, along the slope",
         unit="m",
         paper_value=0.4,
@@ -369,7 +348,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="home_com_height",
-        source="003 Sec. 3.3 / Table 2 (Y = l1 + 2 r_l = 0.65 m)",
+        source="[cleg] Sec. 3.3 / Table 2 (Y = l1 + 2 r_l = 0.65 m)",
         description="body COM above the back toe (the C's lowest point) at the home pose",
         unit="m",
         paper_value=0.65,
@@ -380,7 +359,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="distance_10s",
-        source="003 Sec. 3.3 (about 15 m in 10 s up 0.1 rad); floor 12 m",
+        source="[cleg] Sec. 3.3 (about 15 m in 10 s up 0.1 rad); floor 12 m (choice)",
         description="body travel along the slope in the run",
         unit="m",
         paper_value=PAPER_DISTANCE_M,
@@ -392,7 +371,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="no_fall_pitch",
-        source="issue: no fall (pitch within +-0.6 rad)",
+        source="(choice) no fall: pitch within +-0.6 rad; see README",
         description="largest |body pitch| relative to the slope",
         unit="rad",
         paper_value=0.0,
@@ -404,7 +383,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="no_body_ground_contact",
-        source="issue: no fall (no body-ground contact)",
+        source="(choice) no fall: no body-ground contact; see README",
         description="1 if the body box ever touched the ground",
         unit="-",
         paper_value=0.0,
@@ -416,7 +395,7 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="phase_order",
-        source="003 Sec. 2.1 (back stance, flight, front stance, flight)",
+        source="[cleg] Sec. 2.1 (back stance, flight, front stance, flight)",
         description="fraction of phase changes in the thesis's cyclic order",
         unit="-",
         paper_value=1.0,
@@ -428,41 +407,41 @@ PAPER_CHECKS = (
     ),
     PaperCheck(
         name="climb_10s",
-        source="003 Sec. 3.3 / SYSTEMS.md D4 (15 sin 0.1 = 1.50 m)",
+        source="[cleg] Sec. 3.3 (derived: 15 sin 0.1 = 1.50 m)",
         description="elevation gain of the body",
         unit="m",
         paper_value=PAPER_DISTANCE_M * math.sin(0.1),
         tolerance=0.2,
         kind="report",
-        measure=lambda run: metrics(run)["climb_m"],
+        metric="climb_m",
         applies=_paper_scenario,
     ),
     PaperCheck(
         name="mean_speed",
-        source="003 Sec. 3.3 (15 m / 10 s)",
+        source="[cleg] Sec. 3.3 (15 m / 10 s)",
         description="mean speed along the slope",
         unit="m/s",
         paper_value=1.5,
         tolerance=0.2,
         kind="report",
-        measure=lambda run: metrics(run)["mean_speed_m_per_s"],
+        metric="mean_speed_m_per_s",
         applies=_paper_scenario,
     ),
     PaperCheck(
         name="body_height",
-        source="SYSTEMS.md D5 (about 0.65 m above the stance toe)",
+        source="[cleg] Sec. 3.3 (derived: about 0.65 m above the stance toe)",
         description="mean body COM height above the slope",
         unit="m",
         paper_value=0.65,
         tolerance=HEIGHT_TOL_M,
         tolerance_kind="abs",
         kind="report",
-        measure=lambda run: metrics(run)["body_height_mean_m"],
+        metric="body_height_mean_m",
         applies=_bounding_run,
     ),
     PaperCheck(
         name="psi_sweep_per_stance",
-        source="003 Table 2 (psi -0.8722 .. +0.8722 each cycle)",
+        source="[cleg] Table 2 (psi -0.8722 .. +0.8722 each cycle)",
         description="mean psi(lift-off) - psi(touchdown) per stance",
         unit="rad",
         paper_value=2 * PSI_RANGE_RAD,
@@ -475,13 +454,8 @@ PAPER_CHECKS = (
 
 
 def plots(run: RunData, out_dir: Path) -> None:
-    """Figures like 003 Figs. 3.8-3.15 plus the phase timeline and per-stance psi/k_eff."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from biosim.core.plots import time_series_png
+    """Figures like [cleg] Figs. 3.8-3.15 plus the phase timeline and per-stance psi/k_eff."""
+    from biosim.core.plots import Panel, time_series_png, xy_path_png
 
     t = run.time
     legs = model_legs(run.config.variant)
@@ -490,48 +464,56 @@ def plots(run: RunData, out_dir: Path) -> None:
         out_dir / "quadruped_body.png",
         t,
         [
-            ("pitch theta (rad)", {"theta": run.signal("pitch_rad")}),
-            ("height above slope (m)", {"h": run.signal("body_height_m")}),
-            ("body X (m)", {"X": pos[:, 0]}),
-            ("body Y (m)", {"Y": pos[:, 2]}),
+            Panel("pitch theta", "rad", {"theta": run.signal("pitch_rad")}),
+            Panel("height above slope", "m", {"h": run.signal("body_height_m")}),
+            Panel("body X", "m", {"X": pos[:, 0]}),
+            Panel("body Y", "m", {"Y": pos[:, 2]}),
         ],
-        title=f"quadruped body ({run.config.variant}), 003 Figs. 3.8, 3.13-3.14",
+        title=f"quadruped body ({run.config.variant}), [cleg] Figs. 3.8, 3.13-3.14",
     )
     time_series_png(
         out_dir / "quadruped_leg_angles.png",
         t,
         [
-            ("hip (rad)", {leg: run.qpos_of(names.hip(leg)) for leg in legs}),
-            ("knee (rad)", {leg: run.qpos_of(names.knee(leg)) for leg in legs}),
-            ("psi (rad)", {leg: run.signal("psi_rad")[:, i] for i, leg in enumerate(legs)}),
-            ("k_eff (N/m)", {leg: run.signal("k_eff_n_per_m")[:, i] for i, leg in enumerate(legs)}),
+            Panel("hip", "rad", {leg: run.qpos_of(names.hip(leg)) for leg in legs}),
+            Panel("knee", "rad", {leg: run.qpos_of(names.knee(leg)) for leg in legs}),
+            Panel("psi", "rad", {leg: run.signal("psi_rad")[:, i] for i, leg in enumerate(legs)}),
+            Panel(
+                "k_eff",
+                "N/m",
+                {leg: run.signal("k_eff_n_per_m")[:, i] for i, leg in enumerate(legs)},
+            ),
         ],
-        title="leg angles, psi and stiffness used, 003 Figs. 3.9-3.12",
+        title="leg angles, psi and stiffness used, [cleg] Figs. 3.9-3.12",
     )
-    fig, ax = plt.subplots(figsize=(8, 3))
-    ax.plot(pos[:, 0], pos[:, 2], lw=1.2)
-    ax.set_xlabel("X (m)")
-    ax.set_ylabel("Y (m)")
-    ax.set_title("body path on the incline, 003 Fig. 3.15")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out_dir / "quadruped_path.png", dpi=110)
-    plt.close(fig)
-    fig, ax = plt.subplots(figsize=(8, 2.6))
-    colors = ["tab:red", "tab:gray", "tab:blue", "tab:gray"]
-    for ph, t0, dur in phase_segments(run):
-        ax.broken_barh([(t0, dur)], (3 - ph - 0.4, 0.8), color=colors[ph])
-    ax.set_yticks([3, 2, 1, 0], PHASE_NAMES)
-    ax.set_xlabel("time (s)")
-    ax.set_title("phase timeline")
-    fig.tight_layout()
-    fig.savefig(out_dir / "quadruped_phases.png", dpi=110)
-    plt.close(fig)
+    xy_path_png(
+        out_dir / "quadruped_path.png",
+        {"body COM": (pos[:, 0], pos[:, 2])},
+        xlabel="X",
+        ylabel="Y",
+        unit="m",
+        title="body path on the incline, [cleg] Fig. 3.15",
+        equal_aspect=False,
+    )
+    levels = ", ".join(f"{i} {n}" for i, n in enumerate(PHASE_NAMES))
+    time_series_png(
+        out_dir / "quadruped_phases.png",
+        t,
+        [
+            Panel(
+                "controller phase",
+                "",
+                {"phase": run.signal("phase")},
+                shade=[(t0, t0 + dur, PHASE_NAMES[ph]) for ph, t0, dur in phase_segments(run)],
+            )
+        ],
+        title=f"phase timeline ({levels})",
+    )
 
 
 SYSTEM = SystemEntry(
     name="quadruped",
-    summary="C-leg quadruped bounding up 0.1 rad, variable-stiffness C legs (003_aa8f4f8253df3b9d)",
+    summary="C-leg quadruped bounding up 0.1 rad, variable-stiffness C legs ([cleg])",
     params_cls=QuadrupedParams,
     initial_cls=QuadrupedInitialState,
     variants=VARIANTS,
@@ -551,6 +533,7 @@ SYSTEM = SystemEntry(
     ),
     signals=signals,
     metrics=metrics,
+    contact_groups=contact_groups,
     paper_checks=PAPER_CHECKS,
     plots=plots,
 )

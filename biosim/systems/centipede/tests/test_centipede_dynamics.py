@@ -1,4 +1,4 @@
-"""Muscle-element decay (000 Def. 2, Table 2) and the over-damped step of the limb (Fig. 11)."""
+"""Muscle-element decay (Def. 2, Table 2) and the over-damped step of the limb (Fig. 11)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from biosim.runner import run_experiment
 from biosim.systems.centipede import names, system
 from biosim.systems.centipede.params import SEGMENT_KEYS, CentipedeParams
 
-#: SYSTEMS.md A5: l(0.1 s) from W = 2 mm, +-1 %: coxa/prefemur, femur, tibia, tarsus (mm).
+#: Derived: l(0.1 s) from W = 2 mm, +-1 % [C]: coxa/prefemur, femur, tibia, tarsus (mm).
 A5_L_AT_01S = {
     "coxa": 1.0260,
     "prefemur": 1.0260,
@@ -21,7 +21,7 @@ A5_L_AT_01S = {
     "tarsus": 0.7782,
 }
 A5_TOL = 0.01
-#: SYSTEMS.md 1.2: lambda_i = -C_i / 2 m_i (1/s) from Table 2.
+#: Derived: lambda_i = -C_i / 2 m_i (1/s) from Table 2.
 LAMBDA = {
     "coxa": -6.6745,
     "prefemur": -6.6745,
@@ -29,9 +29,9 @@ LAMBDA = {
     "tibia": -7.2397,
     "tarsus": -9.4395,
 }
-#: Fitted decay rate vs lambda_i: "critically damped to within 1 %" (issue).
+#: Fitted decay rate vs lambda_i: "critically damped to within 1 %" [C].
 RATE_TOL = 0.01
-#: SYSTEMS.md 1.2: K* = (C_i/2)^2/m_i = 89.10 g/s^2 for every segment, to 4 digits.
+#: Derived: K* = (C_i/2)^2/m_i = 89.10 g/s^2 for every segment, to 4 digits.
 K_STAR = 89.10
 K_STAR_TOL = 0.01
 #: Step on lev.tr.a (Fig. 11): tip overshoot beyond the settled value, fraction of the step.
@@ -63,7 +63,7 @@ def test_element_decays_at_the_segment_rate(elements, seg) -> None:
     r = system.element_response(elements.run)[seg]
     assert abs(r["l_at_check_mm"] - A5_L_AT_01S[seg]) <= A5_TOL * A5_L_AT_01S[seg], r
     assert abs(r["rate_fit_per_s"] - LAMBDA[seg]) <= RATE_TOL * abs(LAMBDA[seg]), r
-    ell = elements.run.qpos_of(names.ELEMENT_SLIDE.format(seg=seg))
+    ell = elements.run.qpos_of(names.element_slide(seg))
     assert (ell > 0).all() and (np.diff(ell) < 0).all()  # no zero crossing, no overshoot
 
 

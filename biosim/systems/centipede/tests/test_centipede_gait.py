@@ -1,4 +1,4 @@
-"""Gait-loop tracking by the paper's pipeline and the input runs (000 Sec. 5-6, Figs. 8-14)."""
+"""Gait-loop tracking by the paper's pipeline and the input runs (Sec. 5-6, Figs. 8-14)."""
 
 from __future__ import annotations
 
@@ -15,9 +15,9 @@ from biosim.systems.centipede.builder import build
 from biosim.systems.centipede.params import CentipedeParams
 
 CONFIGS = Path(__file__).resolve().parents[4] / "configs"
-#: RMS tip error after the first cycle < 5 % of l1+..+l4 = 4.531 mm (issue; 000 Fig. 14).
+#: RMS tip error after the first cycle < 5 % of l1+..+l4 = 4.531 mm ([C]; [centipede] Fig. 14).
 RMS_FRACTION = system.GAIT_RMS_FRACTION
-#: Every loop point passed within 10 % of the limb length (issue; 000 Figs. 13-14).
+#: Every loop point passed within 10 % of the limb length ([C]; [centipede] Figs. 13-14).
 POINT_FRACTION = system.GAIT_POINT_FRACTION
 #: The data file holds 9 static equilibria of the default limb, printed to 9 digits.
 POINTS_TOL_MM = 1e-6

@@ -1,4 +1,4 @@
-"""Eq. 3 kinematics, its Jacobian, the paper's IK (vs dm_control) and the fork (000 Sec. 4-5)."""
+"""Eq. 3 kinematics, its Jacobian, the paper's IK (vs dm_control) and the fork (Sec. 4-5)."""
 
 from __future__ import annotations
 
@@ -13,13 +13,13 @@ from biosim.systems.centipede.builder import PAPER_TO_WORLD, build
 from biosim.systems.centipede.controllers import load_gait_points
 from biosim.systems.centipede.params import CentipedeParams
 
-#: MuJoCo's chain vs Eq. 3 (issue; SYSTEMS.md A1 measured 2e-15 mm): 1e-9 mm.
+#: MuJoCo's chain vs Eq. 3 [C]: 1e-9 mm.
 FK_TOL_MM = 1e-9
 #: Closed-form Jacobian vs mj_jacSite: both exact, double rounding only.
 JAC_MJ_TOL = 1e-9
-#: Closed-form Jacobian vs central differences, relative (SYSTEMS.md A2: 1e-6).
+#: Closed-form Jacobian vs central differences, relative [C]: 1e-6.
 JAC_FD_RTOL = 1e-6
-#: IK: relative tip error within 20 iterations (SYSTEMS.md A6, 000 Sec. 5.1 criterion).
+#: IK: relative tip error within 20 iterations ([C]; [centipede] Sec. 5.1 criterion).
 IK_TOL = 1e-6
 IK_MAX_ITER = 20
 #: Paper IK and dm_control IK reach the same 3-joint solution (dm_control tol 1e-10 m-units).
@@ -41,7 +41,7 @@ def _random_poses(n: int, seed: int = 0) -> np.ndarray:
 
 
 def test_rest_tip_is_the_limb_length() -> None:
-    # 000 Eq. 3 + Table 2: (0, 0, l1+l2+l3+l4) = (0, 0, 4.5310) mm at Phi = 0.
+    # [centipede] Eq. 3 + Table 2: (0, 0, l1+l2+l3+l4) = (0, 0, 4.5310) mm at Phi = 0.
     np.testing.assert_allclose(
         kinematics.forward(np.zeros(5), P.links_mm), [0, 0, 4.5310], atol=FK_TOL_MM
     )
@@ -86,7 +86,7 @@ def test_jacobian_equals_mj_jacsite_and_differences(limb) -> None:
 
 @pytest.mark.parametrize("target", [(1.0, -1.5, 3.0), *map(tuple, load_gait_points())])
 def test_paper_ik_converges(target) -> None:
-    # SYSTEMS.md 1.3(b) example target (1, -1.5, 3) from (0, .1, .1, .1, .1), and the loop points.
+    # An example target (1, -1.5, 3) from (0, .1, .1, .1, .1), and the loop points.
     p = np.array(target)
     r = kinematics.solve_ik(p, np.array([0.0, 0.1, 0.1, 0.1, 0.1]), P.links_mm, IK_TOL, IK_MAX_ITER)
     assert r.converged and r.iterations <= IK_MAX_ITER, r
@@ -132,9 +132,9 @@ def test_paper_ik_matches_dm_control(limb) -> None:
 
 
 def test_fork_q_matrix_is_singular_and_closed_form_inverts() -> None:
-    # SYSTEMS.md 1.3(f): Q = d(x, y, theta)/d(l1, l2, l_xi) has rank 2 (theta = atan2(y, x)).
+    # Derived: Q = d(x, y, theta)/d(l1, l2, l_xi) has rank 2 (theta = atan2(y, x)).
     f = kinematics.fork_rest(2.26536, 2.07793, 0.16343, 1.2)
-    assert abs(f.d_s - 0.2151) < 1e-4  # SYSTEMS.md 1.6: d_s = 0.2151 mm
+    assert abs(f.d_s - 0.2151) < 1e-4  # derived: d_s = 0.2151 mm
     q = kinematics.fork_q_matrix(f)
     assert np.linalg.matrix_rank(q, tol=1e-9) == 2
     x, y = f.point
@@ -150,7 +150,7 @@ def test_fork_q_matrix_is_singular_and_closed_form_inverts() -> None:
 
 
 def test_reduced_network_eq34_differs_from_printed_57c() -> None:
-    # SYSTEMS.md 1.3(e): the printed closed form does not follow from Eq. 34.
+    # Derived: the printed closed form (Eq. 57c) does not follow from Eq. 34.
     x = dict(
         b1=1.0,
         b2=1.2,

@@ -1,4 +1,4 @@
-"""Appendix A-E tables and the 45 muscle tendons of the MuJoCo limb (000 Appendices, Table 2)."""
+"""Appendix A-E tables and the 45 muscle tendons of the MuJoCo limb (App. A-E, Table 2)."""
 
 from __future__ import annotations
 
@@ -12,17 +12,17 @@ from biosim.systems.centipede import muscles, names, statics
 from biosim.systems.centipede.builder import PAPER_TO_WORLD, build
 from biosim.systems.centipede.params import CentipedeParams
 
-#: Appendix A norms vs Appendix B lengths, relative (SYSTEMS.md A3: < 1e-5; 6 printed digits).
+#: Appendix A norms vs Appendix B lengths, relative ([C]: < 1e-5; 6 printed digits).
 APP_AB_RTOL = 1e-5
-#: Appendix A directions vs Appendix C unit vectors (SYSTEMS.md A3: < 2e-6).
+#: Appendix A directions vs Appendix C unit vectors ([C]: < 2e-6).
 APP_AC_TOL = 2e-6
-#: Appendix D angles vs arccos of Appendix C (SYSTEMS.md A3: 2e-4 rad, printed rounding).
+#: Appendix D angles vs arccos of Appendix C ([C]: 2e-4 rad, printed rounding).
 APP_D_TOL = 2e-4
-#: Appendix D rows whose printed gamma is pi - arccos(u_z) (SYSTEMS.md 1.2 audit).
+#: Appendix D rows whose printed gamma is pi - arccos(u_z) (derived; README).
 N_GAMMA_FLIPPED = 24
-#: Tendon rest length vs Appendix B (issue: 0.5 %).
+#: Tendon rest length vs Appendix B ([C]: 0.5 %).
 REST_LENGTH_RTOL = 0.005
-#: Tendon rest direction vs Appendix C (issue: cosine > 0.999).
+#: Tendon rest direction vs Appendix C ([C]: cosine > 0.999).
 REST_COSINE_MIN = 0.999
 #: Moment arms (MuJoCo ten_J) vs central differences of ten_length (h = 1e-6 rad).
 MOMENT_ARM_TOL_MM = 1e-7
@@ -70,7 +70,7 @@ def test_appendix_a_reproduces_b_c_d() -> None:
 
 
 def test_appendix_e_sums() -> None:
-    # SYSTEMS.md A4: the printed group sums and total, to the printed rounding.
+    # App. E: the printed group sums and total, to the printed rounding.
     rows = muscles.load_torques()
     groups: dict[str, np.ndarray] = {}
     sums = {}
@@ -161,7 +161,7 @@ def test_only_the_two_inputs_are_actuated(limb) -> None:
 
 
 def test_passive_network_is_over_damped(limb) -> None:
-    """000 Def. 2: every mode critically or over-damped: all linearised eigenvalues real."""
+    """[centipede] Def. 2: every mode critically or over-damped: all linearised eigenvalues real."""
     m, d = limb
     M = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, M)

@@ -1,4 +1,4 @@
-"""Physics checks of the variable-length link (001_887539c6ddafb82a.txt, Sec. II.B).
+"""Physics checks of the variable-length link ([exo12] Sec. II.B).
 
 Each test compares the MuJoCo model against something independent of it: a closed form of the
 paper's equations, or a scipy integration of the Lagrange equations of the same bodies.
@@ -19,17 +19,17 @@ from biosim.systems.link import kinematics, names
 from biosim.systems.link.builder import _TINY_INERTIA
 from biosim.systems.link.params import LinkParams
 
-# 001 Eqs. 19-21 / SYSTEMS.md check B1: period of the rigid link, +-0.5 %.
+# [exo12] Eqs. 19-21: period of the rigid link, +-0.5 % [C].
 PERIOD_REL_TOL = 0.005
-# Issue #2: RMS angle error of MuJoCo vs the scipy reference over 5 s (RK4, config timestep).
+# [C]: RMS angle error of MuJoCo vs the scipy reference over 5 s (RK4, config timestep).
 ANGLE_RMS_TOL_RAD = 1e-4
 # Length error allowed: the soft length coupling sags by ~1e-7 m (measured RMS 1.5e-7 m).
 LENGTH_RMS_TOL_M = 1e-6
-# Issue #2: relative energy drift of the undamped, unforced link over 5 s.
+# [C]: relative energy drift of the undamped, unforced link over 5 s.
 ENERGY_DRIFT_TOL = 1e-6
-# Issue #2: static extension within 0.1 % of n m g / k (001 Eq. 18 at rest).
+# [C]: static extension within 0.1 % of n m g / k ([exo12] Eq. 18 at rest).
 STATIC_REL_TOL = 0.001
-# SYSTEMS.md check B3: as k -> infinity the deformable link converges to the rigid one.
+# Rigid limit [C]: as k -> infinity the deformable link converges to the rigid one.
 RIGID_LIMIT_TOL_RAD = 1e-3
 
 
@@ -58,7 +58,7 @@ def test_rigid_small_amplitude_period_equals_compound_pendulum() -> None:
 
 
 def test_uniform_rod_period_matches_eq21() -> None:
-    """SYSTEMS.md B1: uniform rod of l = 0.4 m, omega = sqrt(3g/2l) = 6.065 rad/s, T = 1.036 s."""
+    """[exo12] Eq. 21: uniform rod of l = 0.4 m, omega = sqrt(3g/2l) = 6.065 rad/s, T = 1.036 s."""
     m, l0 = 2.0, 0.4
     params = {
         "mass_kg": m,
@@ -98,7 +98,7 @@ def _lagrange_rhs(p: LinkParams):
     With m_e, I_h, I_e -> 0 and s = n (l - l0) these are the paper's Eqs. 17-18 written with
     the angle from the vertical (phi = theta - pi/2), with two corrections: the spring term
     k (l - l0) that Eq. 18 omits, and no dI/dl terms (I is held constant; Eq. 17 prints an
-    I-dot term whose partner is missing from Eq. 18, SYSTEMS.md 2.4 item 5). Eq. 17 also
+    I-dot term whose partner is missing from Eq. 18; README). Eq. 17 also
     prints the Coriolis term garbled ("2 m l n^2 i_phi"): it is 2 m n^2 l l' phi'.
     """
     m, n, l0, g = p.mass_kg, p.com_ratio, p.rest_length_m, p.gravity_m_per_s2

@@ -1,7 +1,7 @@
-"""The closed-loop bound of the C-leg quadruped (003_aa8f4f8253df3b9d.txt, Sec. 2.1 and 3.3).
+"""The closed-loop bound of the C-leg quadruped ([cleg] Sec. 2.1 and 3.3).
 
 The 10 s runs of ``configs/quadruped_bound.yaml`` (planar) and ``quadruped_bound_spatial.yaml``
-(spatial) are simulated once per module and checked against the issue's criteria.
+(spatial) are simulated once per module and checked against the acceptance criteria (README).
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from biosim.systems.quadruped.controllers import Phase
 
 CONFIGS = Path(__file__).resolve().parents[4] / "configs"
 RUNS = {"planar": "quadruped_bound.yaml", "spatial": "quadruped_bound_spatial.yaml"}
-# Issue: a fall is |pitch| > 0.6 rad relative to the slope or any body-ground contact.
+# Acceptance [C]: a fall is |pitch| > 0.6 rad relative to the slope or any body-ground contact.
 FALL_PITCH_RAD = system.FALL_PITCH_RAD
-# Issue / 003 Sec. 3.3: about 15 m in 10 s up 0.1 rad; hard floor 12 m.
+# [cleg] Sec. 3.3: about 15 m in 10 s up 0.1 rad; hard floor 12 m [C].
 DISTANCE_FLOOR_M = system.DISTANCE_FLOOR_M
 # A 10 s bound has many strides; fewer than this would not be a gait.
 MIN_CYCLES = 15
@@ -53,7 +53,7 @@ def test_bound_on_incline_without_fall(variant: str) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_phase_sequence_is_contact_driven(variant: str) -> None:
-    """Each cycle: back stance, flight, front stance, flight (003 Sec. 2.1), switched on contact."""
+    """Each cycle: back stance, flight, front stance, flight (Sec. 2.1), switched on contact."""
     run = _run(variant).run
     assert system.phase_order_fraction(run) == 1.0
     assert system.complete_cycles(run) >= MIN_CYCLES
@@ -100,7 +100,7 @@ def test_stiffness_used_follows_law_and_appendage(variant: str) -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_distance_up_the_incline(variant: str) -> None:
-    """003 Sec. 3.3: about 15 m in 10 s; the issue's hard floor is 12 m along the slope.
+    """[cleg] Sec. 3.3: about 15 m in 10 s; our hard floor [C] is 12 m along the slope.
 
     Measured with the default gains: planar 15.6 m, spatial 15.0 m (README "Measured").
     """

@@ -1,4 +1,4 @@
-"""Model checks of the C-leg quadruped (003_aa8f4f8253df3b9d.txt, Tables 1-2, SYSTEMS.md 4).
+"""Model checks of the C-leg quadruped ([cleg] Tables 1-2, Sec. 2.2 and 3.3).
 
 Each test compares the MuJoCo model with a closed form of the thesis's geometry or stiffness
 law: home pose, chord length, rolling without slip, static compression under load.
@@ -17,18 +17,18 @@ from biosim.systems.quadruped.builder import build, build_leg_rig, build_roll_ri
 from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedInitialState, QuadrupedParams
 from biosim.systems.quadruped.system import initialize
 
-# 003 Sec. 3.3 / Table 2: home COM (0.40, 0.65) m from the back toe; forward kinematics of
+# [cleg] Sec. 3.3 / Table 2: home COM (0.40, 0.65) m from the back toe; forward kinematics of
 # the model is exact up to float rounding.
 HOME_TOL_M = 1e-9
-# SYSTEMS.md D2: chord 2 r cos(psi) = 0.3250 / 0.2090 m, printed to 4 digits.
+# [cleg] Table 2 (derived): chord 2 r cos(psi) = 0.3250 / 0.2090 m, printed to 4 digits.
 CHORD_DIGITS_TOL_M = 5e-5
 # The contact point P on the arc surface: contact penetration plus the capsule polygon's sag.
 CHORD_CONTACT_TOL_M = 2e-3
-# Issue: rolling distance r * delta-angle within 2 %.
+# Acceptance [C]: rolling distance r * delta-angle within 2 %.
 ROLL_REL_TOL = 0.02
-# Issue: static compression within 2 % of load / k_eff(psi).
+# Acceptance [C]: static compression within 2 % of load / k_eff(psi).
 STATIC_REL_TOL = 0.02
-# 003 Table 2 (SYSTEMS.md 4.2): total mass of the planar model, body plus the lumped leg pairs.
+# [cleg] Table 2 (derived): total mass of the planar model, body plus the lumped leg pairs.
 TOTAL_MASS_KG = 23.0 + 4 * (0.85 + 0.82)
 
 
@@ -53,7 +53,7 @@ def _home(variant: str, params: QuadrupedParams) -> tuple[mujoco.MjModel, mujoco
 
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_home_geometry_com_from_back_toe(variant: str) -> None:
-    """D1: all angles zero on level ground, body COM at (0.40, 0.65) m from the back toe."""
+    """Sec. 3.3: all angles zero on level ground, body COM at (0.40, 0.65) m from the back toe."""
     p = _level()
     model, data = _home(variant, p)
     leg = "back" if variant == "planar" else "hl"
@@ -84,7 +84,7 @@ def test_home_pose_on_incline_is_parallel_to_slope() -> None:
 
 
 def test_chord_closed_form() -> None:
-    """D2: chord 0.3250 m at psi = 0 and 0.2090 m at psi = +-0.8722 (Table 2)."""
+    """Chord 0.3250 m at psi = 0 and 0.2090 m at psi = +-0.8722 (Table 2, derived)."""
     p = QuadrupedParams()
     assert kinematics.chord_length(p, 0.0) == pytest.approx(0.3250, abs=CHORD_DIGITS_TOL_M)
     for psi in (-PSI_RANGE_RAD, PSI_RANGE_RAD):
@@ -118,7 +118,7 @@ def _settle_rig(
 
 @pytest.mark.parametrize("psi", [0.0, -PSI_RANGE_RAD, PSI_RANGE_RAD])
 def test_chord_in_the_model(psi: float) -> None:
-    """D2 in the model: the C stands on its arc at P, and knee-rim to P is 2 r cos psi."""
+    """The chord in the model: the C stands on its arc at P, and knee-rim to P is 2 r cos psi."""
     p = QuadrupedParams()
     model, data, psi_now = _settle_rig(psi, load_kg=0.5, steps=800)
     rim = data.site_xpos[model.site(names.rim_site("rig")).id]
@@ -149,13 +149,13 @@ def _point_capsule_distance(
 
 
 def test_c_leg_rolls_without_slip() -> None:
-    """A free C rolling on level ground covers r * delta-angle (issue, 2 %)."""
+    """A free C rolling on level ground covers r * delta-angle ([C], 2 %)."""
     p = QuadrupedParams()
     spec = build_roll_rig(p)
     spec.option.timestep = 5e-4
     model = spec.compile()
     data = mujoco.MjData(model)
-    x, pitch = model.joint("rig_x"), model.joint("rig_pitch")
+    x, pitch = model.joint(names.RIG_X), model.joint(names.RIG_PITCH)
     omega = -6.0  # clockwise: rolls toward +x
     data.qvel[x.dofadr[0]] = -omega * p.c_leg_radius_m
     data.qvel[pitch.dofadr[0]] = omega
@@ -171,7 +171,7 @@ def test_c_leg_rolls_without_slip() -> None:
 
 @pytest.mark.parametrize("psi", [0.0, 0.4, -0.6, PSI_RANGE_RAD, -PSI_RANGE_RAD])
 def test_static_compression_matches_stiffness_law(psi: float) -> None:
-    """Load W along the chord: compression along the chord = W / k_eff(psi) (issue, 2 %)."""
+    """Load W along the chord: compression along the chord = W / k_eff(psi) ([C], 2 %)."""
     load_kg = 3.0
     p = QuadrupedParams()
     model, data, psi_now = _settle_rig(psi, load_kg)
@@ -183,7 +183,7 @@ def test_static_compression_matches_stiffness_law(psi: float) -> None:
 
 
 def test_consistent_law_positive_and_published_law_clamped() -> None:
-    """SYSTEMS.md 4.4/4.6: the default law stays positive; the printed one is clamped and warns."""
+    """README: the default law [C] stays positive; the printed one is clamped and warns."""
     p = QuadrupedParams()
     psi = np.linspace(-PSI_RANGE_RAD, PSI_RANGE_RAD, 201)
     k = np.array([kinematics.effective_stiffness(p, x) for x in psi])
@@ -193,7 +193,7 @@ def test_consistent_law_positive_and_published_law_clamped() -> None:
     pub = QuadrupedParams(stiffness_law="as_published")
     with pytest.warns(UserWarning, match="negative"):
         lowest = kinematics.check_published_law(pub)
-    assert lowest == pytest.approx(-1.0, abs=1e-4)  # SYSTEMS.md 4.4 item 1: down to -k
+    assert lowest == pytest.approx(-1.0, abs=1e-4)  # derived from Table 2 (C = 10): down to -k
     assert math.cos(10 * PSI_RANGE_RAD) == pytest.approx(-0.763, abs=1e-3)  # at the sweep ends
     kp = np.array([kinematics.effective_stiffness(pub, x) for x in psi])
     assert kp.min() == 0.0 and kp.max() == pytest.approx(3600.0)

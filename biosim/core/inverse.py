@@ -1,0 +1,160 @@
+"""Prescribed motion and inverse dynamics.
+
+In a prescribed-motion run the joint trajectories are imposed instead of integrated: a
+:class:`PrescribedMotion` controller gives, for every sample time t, the full state
+``qpos(t)``, ``qvel(t)`` and ``qacc(t)`` (analytic or spline derivatives), and
+``mj_inverse`` returns the generalized forces that produce that motion. From those, per
+sample:
+
+* ``qfrc_inverse`` (nv): the generalized force the actuators and applied forces must supply
+  (``mj_inverse``: M qacc + bias - passive - constraint forces);
+* ``actuator_force`` (nu): the actuator forces that best supply it (least squares through the
+  actuator moment arms), and ``qfrc_residual`` (nv), the part no actuator can give (a
+  free-floating root's "residual forces", zero for a fully actuated chain);
+* contact and constraint forces (``efc_force``, so :mod:`biosim.core.contact` reads the
+  ground reaction of a prescribed motion exactly as of a simulated one);
+* **joint reaction wrenches** (:func:`joint_reactions`): the force and moment that the parent
+  body transmits to the child across each joint, about the joint's anchor, in the world frame
+  and in the child body's frame. The moment includes the component along the joint axis
+  (the joint's torque); the force is the classical "joint reaction force".
+
+The run records ``qacc`` next to ``qpos``/``qvel``, so every derived quantity above is
+recomputed from the run directory alone (:func:`biosim.core.record.derive` runs
+``mj_inverse`` instead of ``mj_forward`` when ``qacc`` is present).
+
+Reaction wrenches come from MuJoCo's own recursive Newton-Euler pass: after ``mj_inverse``
+sets ``efc_force``, ``mj_rnePostConstraint`` computes ``cfrc_int``, the 6-D interaction force
+of each body with its parent, as (torque, force) about the subtree centre of mass of the
+body's kinematic tree root, in world orientation. Moving the torque to the joint anchor p is
+``M_p = M_c + (c - p) x F``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Protocol, runtime_checkable
+
+import mujoco
+import numpy as np
+
+
+@runtime_checkable
+class PrescribedMotion(Protocol):
+    """A controller kind that imposes the motion instead of computing controls.
+
+    :func:`biosim.core.loop.simulate` recognises it and runs :func:`prescribe` instead of
+    stepping the physics.
+    """
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        """Called once after the initial state is set and ``mj_forward`` has run."""
+
+    def reference(
+        self, model: mujoco.MjModel, t: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(qpos (nq,), qvel (nv,), qacc (nv,))`` of the imposed motion at time ``t`` (s)."""
+
+
+def set_motion(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    qacc: np.ndarray,
+) -> None:
+    """Write an imposed state and run ``mj_inverse`` and ``mj_rnePostConstraint``.
+
+    After this call ``data.qfrc_inverse``, ``data.efc_force`` (so contact forces) and
+    ``data.cfrc_int`` (so :func:`joint_reactions`) describe the imposed motion.
+    """
+    data.qpos[:] = qpos
+    data.qvel[:] = qvel
+    data.qacc[:] = qacc
+    mujoco.mj_inverse(model, data)
+    mujoco.mj_rnePostConstraint(model, data)
+
+
+def actuator_solution(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator forces that best supply ``data.qfrc_inverse``, and what is left over.
+
+    Solves ``actuator_moment^T u = qfrc_inverse - qfrc_applied`` in the least-squares sense
+    (minimum-norm u where actuators are redundant).
+
+    Returns:
+        ``(u (nu,), residual (nv,))``; ``residual`` is the generalized force no actuator
+        can produce (zero where every moving DOF is actuated).
+    """
+    need = data.qfrc_inverse - data.qfrc_applied
+    if model.nu == 0:
+        return np.zeros(0), need.copy()
+    moment = _moment_matrix(model, data)  # (nu, nv)
+    u, *_ = np.linalg.lstsq(moment.T, need, rcond=None)
+    return u, need - moment.T @ u
+
+
+def _moment_matrix(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    dense = np.zeros((model.nu, model.nv))
+    mujoco.mju_sparse2dense(
+        dense, data.actuator_moment, data.moment_rownnz, data.moment_rowadr, data.moment_colind
+    )
+    return dense
+
+
+def joint_reactions(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """Reaction wrench across every joint, from the parent onto the child body.
+
+    Valid after :func:`set_motion` (or ``mj_forward`` followed by ``mj_rnePostConstraint``).
+
+    Returns:
+        ``(world (njnt, 6), body (njnt, 6))``: (force N, moment N m about the joint anchor)
+        in the world frame and in the child body's frame. A free joint's row is the wrench
+        about the body's origin (zero unless something other than gravity and contacts acts
+        through the free joint, i.e. a residual force).
+    """
+    world = np.zeros((model.njnt, 6))
+    body = np.zeros((model.njnt, 6))
+    for j in range(model.njnt):
+        b = int(model.jnt_bodyid[j])
+        root = int(model.body_rootid[b])
+        c = data.subtree_com[root]
+        torque_c, force = data.cfrc_int[b, :3], data.cfrc_int[b, 3:]
+        p = data.xanchor[j] if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE else data.xpos[b]
+        moment = torque_c + np.cross(c - p, force)
+        world[j, :3], world[j, 3:] = force, moment
+        R = data.xmat[b].reshape(3, 3)  # body -> world
+        body[j, :3], body[j, 3:] = R.T @ force, R.T @ moment
+    return world, body
+
+
+def finite_difference_motion(
+    reference: PrescribedMotion, model: mujoco.MjModel, t: float, h: float = 1e-5
+) -> tuple[np.ndarray, np.ndarray]:
+    """Central differences of a reference's qpos and qvel at ``t`` (a consistency check).
+
+    Returns:
+        ``(dq/dt (nv,), dqvel/dt (nv,))``, using ``mj_differentiatePos`` for qpos so free and
+        ball joints are handled on their manifold.
+    """
+    qa, va, _ = reference.reference(model, t - h)
+    qb, vb, _ = reference.reference(model, t + h)
+    dq = np.zeros(model.nv)
+    mujoco.mj_differentiatePos(model, dq, 2 * h, qa, qb)
+    return dq, (vb - va) / (2 * h)
+
+
+def inverse_arrays(model: mujoco.MjModel, data: mujoco.MjData) -> Mapping[str, np.ndarray]:
+    """The per-sample inverse-dynamics outputs recorded in a prescribed run, after set_motion.
+
+    Returns:
+        ``qfrc_inverse (nv,)``, ``actuator_force (nu,)``, ``qfrc_residual (nv,)``,
+        ``joint_reaction_world (njnt, 6)``, ``joint_reaction_body (njnt, 6)``.
+    """
+    u, residual = actuator_solution(model, data)
+    world, body = joint_reactions(model, data)
+    return {
+        "qfrc_inverse": data.qfrc_inverse.copy(),
+        "actuator_force": u,
+        "qfrc_residual": residual,
+        "joint_reaction_world": world,
+        "joint_reaction_body": body,
+    }

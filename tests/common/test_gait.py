@@ -1,0 +1,373 @@
+"""Gait tables and periodic spline trajectories (biosim.common.gait).
+
+Every expected value here comes from the literal table below, from finite differences of the
+angle function, or from an identity of periodic functions, never from the method under test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+from biosim.common.gait import GaitTable, GaitTrajectory, other_leg
+
+# A paediatric sagittal-plane gait table in the layout of a child-gait paper's Table I
+# (hip/knee/ankle at the eight Perry gait events). Test data: realistic, not a citation.
+PHASES = ("IC", "LR", "MSt", "TSt", "PSw", "ISw", "MSw", "TSw")
+PERCENT = np.array([0.0, 5.0, 20.0, 40.0, 55.0, 66.5, 80.0, 93.5])
+HIP = [19.71, 16.0, 0.5, -15.0, -10.0, 10.0, 22.0, 16.17]
+KNEE = [5.0, 15.0, 5.0, 3.0, 35.0, 53.68, 30.0, 4.0]
+ANKLE = [-6.51, -15.0, 5.0, 12.0, 27.0, 14.0, 2.0, 10.21]
+ANGLES = np.column_stack([HIP, KNEE, ANKLE])
+JOINTS = ("hip", "knee", "ankle")
+SOURCE = "test data: paediatric gait at the Perry events"
+
+CSV = """\
+# paediatric gait, degrees; percent of the gait cycle
+phase,percent,hip,knee,ankle
+IC,  0.0, 19.71,  5.0,  -6.51
+LR,  5.0, 16.0,  15.0, -15.0
+MSt, 20.0, 0.5,   5.0,   5.0
+TSt, 40.0, -15.0, 3.0,  12.0
+PSw, 55.0, -10.0, 35.0, 27.0
+ISw, 66.5, 10.0, 53.68, 14.0
+MSw, 80.0, 22.0, 30.0,   2.0
+TSw, 93.5, 16.17, 4.0,  10.21
+"""
+
+PERIODS = (0.55, 1.0, 1.37)  # s: a fast child's stride, a round number, a slow stride
+EXACT_DEG = 1e-9
+SEAM_REL = 1e-6  # one-sided limits 1e-9 of a period apart, relative to the signal's scale
+
+
+@pytest.fixture(scope="module")
+def table() -> GaitTable:
+    return GaitTable.from_csv_text(CSV, name="child_gait", source=SOURCE)
+
+
+def _scale(traj: GaitTrajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per-joint max |q|, |qd|, |qdd| over a dense cycle: the yardstick for tolerances."""
+    t = np.linspace(0.0, traj.period_s, 4001)
+    return tuple(np.max(np.abs(x), axis=0) for x in traj.evaluate(t))
+
+
+def _close(actual, expected, atol) -> None:
+    """|actual - expected| <= atol elementwise, atol broadcast per joint (last axis)."""
+    err = np.abs(np.asarray(actual) - np.asarray(expected))
+    assert np.all(err <= atol), f"max error {err.max():.3g}, worst ratio {np.max(err / atol):.3g}"
+
+
+def _knot_times(traj: GaitTrajectory, cycles: int) -> np.ndarray:
+    """Times (n_phases,) at which ``traj`` should be at each tabulated phase, ``cycles`` on.
+
+    With traj(t) = unshifted(t + shift * T), phase p is reached at (p/100 - shift + k) * T.
+    """
+    return (PERCENT / 100.0 - traj.phase_shift + cycles) * traj.period_s
+
+
+# --- the table ----------------------------------------------------------------------------
+
+
+def test_csv_parses_to_the_literal_table(table: GaitTable) -> None:
+    assert table.name == "child_gait"
+    assert table.phases == PHASES
+    assert table.joints == JOINTS
+    assert table.source == SOURCE
+    np.testing.assert_array_equal(table.percent, PERCENT)
+    np.testing.assert_array_equal(table.angles_deg, ANGLES)
+    assert (table.n_phases, table.n_joints) == (8, 3)
+    assert table.joint_index("knee") == 1
+    with pytest.raises(KeyError, match="no joint 'elbow'"):
+        table.joint_index("elbow")
+
+
+def test_from_csv_file_names_the_table_after_the_file(tmp_path) -> None:
+    path = tmp_path / "child_table1.csv"
+    path.write_text(CSV, encoding="utf-8")
+    t = GaitTable.from_csv(path, source=SOURCE)
+    assert t.name == "child_table1"
+    np.testing.assert_array_equal(t.angles_deg, ANGLES)
+    assert GaitTable.from_csv(str(path), source=SOURCE, name="x").name == "x"
+
+
+def test_table_is_immutable_and_owns_its_data() -> None:
+    angles = ANGLES.copy()
+    t = GaitTable("t", PHASES, list(PERCENT), list(JOINTS), angles, SOURCE)
+    angles[0, 0] = 99.0  # the caller's array changes afterwards; the table must not
+    assert t.angles_deg[0, 0] == HIP[0]
+    assert isinstance(t.phases, tuple) and isinstance(t.joints, tuple)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        t.name = "other"  # type: ignore[misc]
+    with pytest.raises(ValueError, match="read-only"):
+        t.angles_deg[0, 0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        t.percent[0] = 1.0
+
+
+def _with_row(row: int, text: str) -> str:
+    """The CSV with data row ``row`` (0 = IC) replaced by ``text``."""
+    lines = CSV.splitlines()
+    lines[2 + row] = text
+    return "\n".join(lines) + "\n"
+
+
+MALFORMED = {
+    "unsorted": (_with_row(2, "MSt, 3.0, 0.5, 5.0, 5.0"), r"not sorted: 'MSt' at 3 %"),
+    "duplicate_time": (_with_row(2, "MSt, 5.0, 0.5, 5.0, 5.0"), r"duplicate phase time 5 %"),
+    "time_100": (_with_row(7, "TSw, 100.0, 16.17, 4.0, 10.21"), r"'TSw' time 100.0 % is outside"),
+    "time_negative": (_with_row(0, "IC, -1.0, 19.71, 5.0, -6.51"), r"'IC' time -1.0 % is outside"),
+    "time_nan": (_with_row(0, "IC, nan, 19.71, 5.0, -6.51"), r"'IC' time nan % is outside"),
+    "angle_nan": (_with_row(3, "TSt, 40.0, -15.0, nan, 12.0"), r"non-finite angle nan .*'knee'"),
+    "angle_inf": (_with_row(4, "PSw, 55.0, -10.0, 35.0, inf"), r"non-finite angle inf .*'ankle'"),
+    "two_phases": ("phase,percent,hip\nIC,0,1\nMSw,50,2\n", r"at least 3 phases, got 2"),
+    "header_only": ("phase,percent,hip\n", r"at least 3 phases, got 0"),
+    "row_short": (_with_row(5, "ISw, 66.5, 10.0, 53.68"), r"line 8 has 4 fields.*ragged"),
+    "row_long": (_with_row(5, "ISw, 66.5, 10.0, 53.68, 14.0, 1.0"), r"6 fields.*ragged"),
+    "not_a_number": (_with_row(1, "LR, 5.0, 16.0, fifteen, -15.0"), r"'knee': 'fifteen' is not"),
+    "bad_header": ("stage,pct,hip\nA,0,1\nB,30,2\nC,60,3\n", r"header must be phase,percent"),
+    "no_joints": ("phase,percent\nA,0\nB,30\nC,60\n", r"header must be phase,percent"),
+    "empty_joint": ("phase,percent,hip,\nA,0,1,2\nB,30,2,2\nC,60,3,2\n", r"empty joint name"),
+    "duplicate_joint": (
+        "phase,percent,hip,hip\nA,0,1,2\nB,30,2,2\nC,60,3,2\n",
+        r"joint name 'hip'",
+    ),
+    "duplicate_phase": ("phase,percent,hip\nA,0,1\nA,30,2\nC,60,3\n", r"phase name 'A'"),
+    "empty": ("# nothing but a comment\n\n", r"CSV is empty"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED), ids=list(MALFORMED))
+def test_malformed_csv_raises_one_line_naming_the_problem(case: str) -> None:
+    text, message = MALFORMED[case]
+    with pytest.raises(ValueError, match=message) as err:
+        GaitTable.from_csv_text(text, name="bad", source=SOURCE)
+    assert "\n" not in str(err.value)
+    assert "'bad'" in str(err.value)  # names the table
+
+
+def test_direct_construction_is_validated_too() -> None:
+    with pytest.raises(ValueError, match=r"shape \(8, 2\), expected .* \(8, 3\)"):
+        GaitTable("t", PHASES, PERCENT, JOINTS, ANGLES[:, :2], SOURCE)
+    with pytest.raises(ValueError, match="7 phase names for 8 phase times"):
+        GaitTable("t", PHASES[:-1], PERCENT, JOINTS, ANGLES, SOURCE)
+    with pytest.raises(ValueError, match="source"):
+        GaitTable("t", PHASES, PERCENT, JOINTS, ANGLES, "  ")
+    with pytest.raises(ValueError, match="at least one joint"):
+        GaitTable("t", PHASES, PERCENT, (), np.zeros((8, 0)), SOURCE)
+
+
+# --- the trajectory -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("period", PERIODS)
+@pytest.mark.parametrize("shift", [0.0, 0.5, 0.3])
+def test_passes_through_every_tabulated_point(table: GaitTable, period: float, shift) -> None:
+    traj = GaitTrajectory(table, period, phase_shift=shift)
+    for cycles in (0, 1, 4, -2):
+        t = _knot_times(traj, cycles)
+        np.testing.assert_allclose(traj.angles_deg(t), ANGLES, rtol=0, atol=EXACT_DEG)
+        np.testing.assert_allclose(traj.angles_rad(t), np.radians(ANGLES), rtol=0, atol=1e-11)
+        for k, tk in enumerate(t):  # scalar evaluation agrees with the table as well
+            np.testing.assert_allclose(traj.angles_deg(tk), ANGLES[k], rtol=0, atol=EXACT_DEG)
+
+
+def test_table_need_not_start_at_zero() -> None:
+    # The spline's interval starts at the first knot; a table whose first event is at 10 %
+    # still wraps through 0 % and back, exactly through each point.
+    angles = [[1.0], [4.0], [-2.0], [3.0]]
+    t = GaitTable("late", ("a", "b", "c", "d"), [10.0, 35.0, 60.0, 85.0], ("j",), angles, SOURCE)
+    traj = GaitTrajectory(t, 0.8)
+    times = np.array([10.0, 35.0, 60.0, 85.0]) / 100.0 * 0.8
+    np.testing.assert_allclose(traj.angles_deg(times)[:, 0], [1, 4, -2, 3], atol=EXACT_DEG)
+    np.testing.assert_allclose(traj.angles_deg(times + 0.8), traj.angles_deg(times), atol=1e-12)
+
+
+def test_output_shapes(table: GaitTable) -> None:
+    traj = GaitTrajectory(table, 1.0)
+    assert traj.angles_deg(0.3).shape == (3,)
+    assert traj.angles_rad(np.float64(0.3)).shape == (3,)
+    assert traj.velocity_rad_s(np.linspace(0, 1, 7)).shape == (7, 3)
+    assert traj.acceleration_rad_s2([0.1, 0.2]).shape == (2, 3)
+    q, qd, qdd = traj.evaluate(0.3)
+    assert q.shape == qd.shape == qdd.shape == (3,)
+    q, qd, qdd = traj.evaluate(np.linspace(0, 2, 5))
+    assert q.shape == qd.shape == qdd.shape == (5, 3)
+    # evaluate and the single-quantity methods share one phase mapping
+    t = np.linspace(-1.0, 3.0, 9)
+    np.testing.assert_array_equal(qd := traj.evaluate(t)[1], traj.velocity_rad_s(t))
+    assert np.all(np.isfinite(qd))
+
+
+def _seam_jumps(evaluate, T: float, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """|right - left| of (q, qd, qdd) at the seam t = k*T, one-sided 1e-9 of T away."""
+    left = evaluate(k * T - 1e-9 * T)
+    right = evaluate(k * T + 1e-9 * T)
+    return tuple(np.abs(b - a) for a, b in zip(left, right, strict=True))
+
+
+@pytest.mark.parametrize("period", PERIODS)
+def test_position_velocity_acceleration_continuous_across_the_seam(table, period) -> None:
+    traj = GaitTrajectory(table, period)
+    scale = _scale(traj)
+    for k in (1, 2, 5):
+        # the two sides really are on different spline pieces: end and start of the cycle
+        assert traj.phase_at(k * period - 1e-9 * period) > 99.0
+        assert traj.phase_at(k * period + 1e-9 * period) < 1.0
+        for name, jump, s in zip(
+            ("q", "qd", "qdd"), _seam_jumps(traj.evaluate, period, k), scale, strict=True
+        ):
+            assert np.all(jump <= SEAM_REL * s), (name, k, jump / s)
+    # Only C2 is promised: the third derivative of a cubic spline may jump at a knot, and the
+    # seam is a knot, so it is deliberately not checked.
+
+
+def test_seam_check_catches_a_non_periodic_closure(table: GaitTable) -> None:
+    # Control for the test above: the same closed knots with not-a-knot ends match in value
+    # at the seam but not in slope or curvature, and the same check must see that.
+    s = np.append(PERCENT, 100.0) / 100.0
+    spline = CubicSpline(s, np.vstack([ANGLES, ANGLES[:1]]), axis=0, bc_type="not-a-knot")
+    T = 1.0
+
+    def evaluate(t):
+        u = np.mod(t / T, 1.0)
+        return tuple(np.deg2rad(spline(u, n)) / T**n for n in range(3))
+
+    scale = _scale(GaitTrajectory(table, T))
+    dq, dqd, dqdd = _seam_jumps(evaluate, T, 1)
+    assert np.all(dq <= SEAM_REL * scale[0])
+    assert np.any(dqd > 1e-2 * scale[1]) and np.any(dqdd > 1e-2 * scale[2])
+
+
+@pytest.mark.parametrize("period", PERIODS)
+def test_derivatives_match_finite_differences_of_the_angles(table, period) -> None:
+    traj = GaitTrajectory(table, period)
+    _, s_qd, s_qdd = _scale(traj)
+    q = traj.angles_rad
+    knots = np.concatenate([_knot_times(traj, 1), [0.0, 2 * period]])  # the seam is a knot
+    h1, h2 = 1e-5 * period, 1e-4 * period  # truncation ~h^2 vs round-off ~eps/h (or /h^2)
+
+    # Random times over three cycles, kept 2*h2 off the knots so that t and t +- h2 lie on
+    # one cubic piece, where the central second difference is exact up to round-off.
+    t = np.random.default_rng(0).uniform(-period, 2 * period, 200)
+    gap = np.mod(t[:, None] - knots[None, :] + period / 2, period) - period / 2
+    t = t[np.min(np.abs(gap), axis=1) > 2 * h2]
+    assert t.size > 150
+    fd_qd = (q(t + h1) - q(t - h1)) / (2 * h1)
+    fd_qdd = (q(t + h2) - 2 * q(t) + q(t - h2)) / h2**2
+    _close(traj.velocity_rad_s(t), fd_qd, 1e-6 * s_qd)
+    _close(traj.acceleration_rad_s2(t), fd_qdd, 1e-5 * s_qdd)
+
+    # On a knot the second difference is qdd + (h/6) * (jump of the third derivative), which a
+    # C2 spline is allowed; D(h) is exactly linear in h there (for h below the knot spacing),
+    # so the extrapolation 2 D(h/2) - D(h) removes it and leaves qdd itself.
+    def second_difference(h: float) -> np.ndarray:
+        return (q(knots + h) - 2 * q(knots) + q(knots - h)) / h**2
+
+    h = 1e-3 * period
+    _close(traj.velocity_rad_s(knots), (q(knots + h1) - q(knots - h1)) / (2 * h1), 1e-6 * s_qd)
+    fd_knots = 2 * second_difference(h / 2) - second_difference(h)
+    _close(traj.acceleration_rad_s2(knots), fd_knots, 1e-6 * s_qdd)
+
+
+def test_velocity_scales_as_one_over_period_and_acceleration_as_its_square(table) -> None:
+    base = GaitTrajectory(table, 1.0)
+    phases = np.linspace(0.0, 1.0, 37)  # fractions of the cycle
+    q1, qd1, qdd1 = base.evaluate(phases * 1.0)
+    for period in (0.5, 0.8, 1.6):
+        # same phase, different cadence: same angles, rates scaled by the chain rule
+        q, qd, qdd = base.with_period(period).evaluate(phases * period)
+        np.testing.assert_allclose(q, q1, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(qd * period, qd1, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(qdd * period**2, qdd1, rtol=1e-12, atol=1e-10)
+    # and the 1/period is physical, not only self-consistent: the angle moves that fast
+    fast = GaitTrajectory(table, 0.5)
+    t, h = 0.137, 1e-6
+    fd = (fast.angles_rad(t + h) - fast.angles_rad(t - h)) / (2 * h)
+    np.testing.assert_allclose(fast.velocity_rad_s(t), fd, rtol=1e-6)
+
+
+def test_shift_rule_and_other_leg(table: GaitTable) -> None:
+    T = 1.1
+    traj = GaitTrajectory(table, T)
+    t = np.linspace(-2.0, 3.0, 301)
+    atol = [1e-12 * s for s in _scale(traj)]
+
+    def same(a, b) -> None:
+        for x, y, tol in zip(a, b, atol, strict=True):
+            _close(x, y, tol)
+
+    left = other_leg(traj)
+    assert left.phase_shift == 0.5 and left.period_s == T and left.table is table
+    same(left.evaluate(t), traj.evaluate(t + T / 2))  # traj(t + T/2) ...
+    same(left.evaluate(t), traj.evaluate(t - T / 2))  # ... is traj(t - T/2) for half a cycle
+    same(other_leg(left).evaluate(t), traj.evaluate(t))
+    assert other_leg(left).phase_shift == 0.0
+    # the sign rule for a general shift: shifted(t) == unshifted(t + shift * T)
+    quarter = traj.shifted(0.25)
+    same(quarter.evaluate(t), traj.evaluate(t + 0.25 * T))
+    assert np.max(np.abs(quarter.angles_deg(t) - traj.angles_deg(t - 0.25 * T))) > 1.0
+    # the other leg is at initial contact half a cycle after the first
+    np.testing.assert_allclose(left.angles_deg(T / 2), ANGLES[0], atol=EXACT_DEG)
+
+
+def test_periodic(table: GaitTable) -> None:
+    T = 0.9
+    traj = GaitTrajectory(table, T, phase_shift=0.2)
+    t = np.random.default_rng(1).uniform(0.0, T, 100)
+    scale = _scale(traj)
+    ref = traj.evaluate(t)
+    for k in (1, 3, -2, 50):
+        for x, y, s in zip(traj.evaluate(t + k * T), ref, scale, strict=True):
+            _close(x, y, 1e-10 * s)
+
+
+def test_mean_velocity_and_acceleration_over_a_cycle_vanish(table: GaitTable) -> None:
+    # The integral of a periodic function's derivative over one period is zero, from any
+    # starting time; a uniform sum over a whole period is the integral to high order here.
+    T = 1.2
+    traj = GaitTrajectory(table, T)
+    _, s_qd, s_qdd = _scale(traj)
+    for t0 in (0.0, 0.31, -0.7):
+        t = t0 + np.linspace(0.0, T, 20000, endpoint=False)
+        assert np.all(np.abs(traj.velocity_rad_s(t).mean(axis=0)) < 1e-6 * s_qd)
+        assert np.all(np.abs(traj.acceleration_rad_s2(t).mean(axis=0)) < 1e-6 * s_qdd)
+    # and the angles themselves are not trivially zero-mean (the check has something to see)
+    assert np.all(np.abs(traj.angles_rad(t).mean(axis=0)) > 1e-2)
+
+
+def test_phase_at(table: GaitTable) -> None:
+    T = 1.25
+    traj = GaitTrajectory(table, T)
+    assert traj.phase_at(0.25 * T) == pytest.approx(25.0)
+    assert traj.phase_at(-0.1 * T) == pytest.approx(90.0)
+    assert traj.phase_at(3 * T + 0.4 * T) == pytest.approx(40.0)
+    assert other_leg(traj).phase_at(0.25 * T) == pytest.approx(75.0)
+    p = traj.phase_at(np.random.default_rng(2).uniform(-10, 10, 1000))
+    assert p.shape == (1000,) and np.all((p >= 0.0) & (p < 100.0))
+    assert traj.phase_at(-1e-300) == 0.0  # mod rounding up to 100 is folded back to 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"period_s": 0.0}, "period_s"),
+        ({"period_s": -1.0}, "period_s"),
+        ({"period_s": float("nan")}, "period_s"),
+        ({"period_s": float("inf")}, "period_s"),
+        ({"period_s": 1.0, "phase_shift": float("nan")}, "phase_shift"),
+    ],
+)
+def test_bad_trajectory_arguments(table: GaitTable, kwargs, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        GaitTrajectory(table, **kwargs)
+
+
+def test_non_finite_time_is_an_error(table: GaitTable) -> None:
+    traj = GaitTrajectory(table, 1.0)
+    with pytest.raises(ValueError, match="finite"):
+        traj.evaluate([0.1, float("nan")])
+    with pytest.raises(ValueError, match="finite"):
+        traj.phase_at(float("inf"))
