@@ -146,6 +146,11 @@ def _list(args: argparse.Namespace) -> int:
             cfgs = ", ".join(users.get((name, v), [])) or "-"
             print(f"  variant {v:<12} configs: {cfgs}")
         print(f"  controllers: {', '.join(e.controllers)} (default {e.default_controller})")
+        if e.contact_groups is not None:
+            groups = e.contact_groups(e.params_cls(), e.variants[0]).names
+            print(
+                f"  contact groups ({e.variants[0]}): {', '.join(groups)} (GRF, COP, ZMP, stance)"
+            )
     return EXIT_OK
 
 

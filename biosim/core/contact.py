@@ -109,7 +109,6 @@ class ContactReader:
             self.is_ground[gid] = True
         cop = groups.cop_groups if groups.cop_groups is not None else self.names
         self.cop_index = [self.names.index(n) for n in cop]
-        self._f6 = np.zeros(6)
 
     def _ground_contacts(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(contact index, group, sign) of every contact between a group geom and the ground.
@@ -144,22 +143,43 @@ class ContactReader:
             the force and pure torque on the group's geom in the world frame at the contact
             point, and the contact normal pointing from the ground into the group.
         """
-        idx, group, sign = self._ground_contacts(data) if data.ncon else ((), (), ())
-        k = len(idx)
-        point, force, torque, normal = (np.zeros((k, 3)) for _ in range(4))
-        for j, (c, s) in enumerate(zip(idx, sign, strict=True)):
-            con = data.contact[c]
-            mujoco.mj_contactForce(self._model, data, int(c), self._f6)
-            frame = con.frame.reshape(3, 3)  # rows: normal, tangent 1, tangent 2
-            force[j] = s * (frame.T @ self._f6[:3])
-            torque[j] = s * (frame.T @ self._f6[3:])
-            normal[j] = s * frame[0]
-            point[j] = con.pos
-        return np.asarray(group, dtype=int), point, force, torque, normal
+        if data.ncon == 0:
+            empty = np.zeros((0, 3))
+            return np.zeros(0, dtype=int), empty, empty, empty, empty
+        idx, group, sign = self._ground_contacts(data)
+        f6 = np.zeros((len(idx), 6))
+        for j, c in enumerate(idx):
+            mujoco.mj_contactForce(self._model, data, int(c), f6[j])
+        # Contact frames: rows normal, tangent 1, tangent 2 (world); frame^T f is the world force.
+        frames = data.contact.frame[: data.ncon][idx].reshape(-1, 3, 3)
+        s = sign[:, None]
+        force = s * np.einsum("kji,kj->ki", frames, f6[:, :3])
+        torque = s * np.einsum("kji,kj->ki", frames, f6[:, 3:])
+        normal = s * frames[:, 0]
+        point = data.contact.pos[: data.ncon][idx].copy()
+        return group.astype(int), point, force, torque, normal
+
+    def read(self, data: mujoco.MjData) -> dict[str, np.ndarray]:
+        """Everything at once from one pass over the contacts (what :func:`signals` records).
+
+        Returns:
+            ``{"wrench": (n_groups, 6), "normal": (n_groups,), "cop": (n_cop_groups, 3),
+            "zmp": (3,)}`` as :meth:`wrenches`, :meth:`normal_forces`, :meth:`cops`,
+            :meth:`zmp`.
+        """
+        forces = self.contact_forces(data)
+        return {
+            "wrench": self._wrenches(*forces),
+            "normal": self._normal_forces(*forces),
+            "cop": self._cops(*forces),
+            "zmp": self._zmp(*forces),
+        }
 
     def wrenches(self, data: mujoco.MjData) -> np.ndarray:
         """``(n_groups, 6)``: net ground force (N) and moment about the world origin (N m)."""
-        group, point, force, torque, _ = self.contact_forces(data)
+        return self._wrenches(*self.contact_forces(data))
+
+    def _wrenches(self, group, point, force, torque, normal) -> np.ndarray:
         out = np.zeros((len(self.names), 6))
         np.add.at(out[:, :3], group, force)
         np.add.at(out[:, 3:], group, np.cross(point, force) + torque)
@@ -171,14 +191,18 @@ class ContactReader:
         This is the sum of ``mj_contactForce``'s first component over the group's contacts,
         independent of how the ground is tilted.
         """
-        group, _, force, _, normal = self.contact_forces(data)
+        return self._normal_forces(*self.contact_forces(data))
+
+    def _normal_forces(self, group, point, force, torque, normal) -> np.ndarray:
         out = np.zeros(len(self.names))
         np.add.at(out, group, np.einsum("ij,ij->i", force, normal))
         return out
 
     def cops(self, data: mujoco.MjData) -> np.ndarray:
         """``(n_cop_groups, 3)`` centre of pressure (m) per COP group; NaN off the ground."""
-        group, point, force, _, normal = self.contact_forces(data)
+        return self._cops(*self.contact_forces(data))
+
+    def _cops(self, group, point, force, torque, normal) -> np.ndarray:
         out = np.full((len(self.cop_index), 3), np.nan)
         fn = np.einsum("ij,ij->i", force, normal)
         for r, g in enumerate(self.cop_index):
@@ -188,7 +212,9 @@ class ContactReader:
 
     def zmp(self, data: mujoco.MjData) -> np.ndarray:
         """``(3,)`` whole-body ZMP (m): the COP of every ground contact; NaN when airborne."""
-        _, point, force, _, normal = self.contact_forces(data)
+        return self._zmp(*self.contact_forces(data))
+
+    def _zmp(self, group, point, force, torque, normal) -> np.ndarray:
         return _weighted_point(point, np.einsum("ij,ij->i", force, normal))
 
 
@@ -249,13 +275,7 @@ def signals(
         # derive() calls every signal on the same replayed state: read the contacts once.
         key = (float(d.time), d.ncon, d.qpos.tobytes())
         if cache["key"] != key:
-            cache.update(
-                key=key,
-                wrench=reader.wrenches(d),
-                normal=reader.normal_forces(d),
-                cop=reader.cops(d),
-                zmp=reader.zmp(d),
-            )
+            cache.update(key=key, **reader.read(d))
         return cache
 
     out: dict[str, Callable[[mujoco.MjModel, mujoco.MjData], Any]] = {}

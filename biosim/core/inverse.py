@@ -31,7 +31,7 @@ body's kinematic tree root, in world orientation. Moving the torque to the joint
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Protocol, runtime_checkable
 
 import mujoco
@@ -53,6 +53,65 @@ class PrescribedMotion(Protocol):
         self, model: mujoco.MjModel, t: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(qpos (nq,), qvel (nv,), qacc (nv,))`` of the imposed motion at time ``t`` (s)."""
+
+
+class JointTrajectoryMotion:
+    """A :class:`PrescribedMotion` from named 1-DOF joint trajectories (a gait table playback).
+
+    The named hinge/slide joints follow ``trajectory(t) -> (q, qd, qdd)`` (arrays over the
+    joints, rad or m); every other coordinate stays at its value when the run starts
+    (``reset``), at rest. This is what a system needs to play a joint-angle table (e.g. a
+    :class:`biosim.common.gait.GaitTrajectory`, whose ``evaluate`` has exactly this shape)
+    through inverse dynamics.
+
+    Args:
+        model: the compiled model.
+        joints: names of the driven joints, in the trajectory's column order.
+        trajectory: ``t -> (q (n,), qd (n,), qdd (n,))``.
+        sign: optional per-joint factor (+1/-1) from the table's sign convention to the
+            model's joint axes.
+
+    Raises:
+        ValueError: a joint is unknown or not a hinge/slide joint.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        joints: Sequence[str],
+        trajectory: Callable[[float], tuple[np.ndarray, np.ndarray, np.ndarray]],
+        sign: Sequence[float] | None = None,
+    ) -> None:
+        self._traj = trajectory
+        self._qadr, self._vadr = [], []
+        for name in joints:
+            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid < 0:
+                raise ValueError(f"prescribed motion: no joint named {name!r}")
+            hinge_or_slide = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+            if int(model.jnt_type[jid]) not in hinge_or_slide:
+                raise ValueError(f"prescribed motion: joint {name!r} is not a hinge or slide")
+            self._qadr.append(int(model.jnt_qposadr[jid]))
+            self._vadr.append(int(model.jnt_dofadr[jid]))
+        self._sign = np.ones(len(joints)) if sign is None else np.asarray(sign, dtype=float)
+        if self._sign.shape != (len(joints),):
+            raise ValueError(f"prescribed motion: sign needs {len(joints)} entries")
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        """Hold every undriven coordinate at its initial value."""
+        self._qpos = data.qpos.copy()
+        self._qvel = np.zeros(model.nv)
+        self._qacc = np.zeros(model.nv)
+
+    def reference(
+        self, model: mujoco.MjModel, t: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(qpos, qvel, qacc)`` at time ``t`` (s)."""
+        q, qd, qdd = self._traj(t)
+        self._qpos[self._qadr] = self._sign * np.asarray(q, dtype=float)
+        self._qvel[self._vadr] = self._sign * np.asarray(qd, dtype=float)
+        self._qacc[self._vadr] = self._sign * np.asarray(qdd, dtype=float)
+        return self._qpos, self._qvel, self._qacc
 
 
 def set_motion(
@@ -118,7 +177,11 @@ def joint_reactions(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndar
         root = int(model.body_rootid[b])
         c = data.subtree_com[root]
         torque_c, force = data.cfrc_int[b, :3], data.cfrc_int[b, 3:]
-        p = data.xanchor[j] if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_FREE else data.xpos[b]
+        p = (
+            data.xanchor[j]
+            if int(model.jnt_type[j]) != int(mujoco.mjtJoint.mjJNT_FREE)
+            else data.xpos[b]
+        )
         moment = torque_c + np.cross(c - p, force)
         world[j, :3], world[j, 3:] = force, moment
         R = data.xmat[b].reshape(3, 3)  # body -> world

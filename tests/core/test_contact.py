@@ -155,3 +155,25 @@ def test_run_directories_carry_grf_cop_and_stance() -> None:
     mass = float(run.model.body_subtreemass[0])
     mean_n = float(np.mean(legs_n))
     assert 0.7 * mass * 9.81 < mean_n < 1.3 * mass * 9.81
+
+
+def test_prescribed_rest_on_the_ground_needs_no_residual() -> None:
+    """Inverse dynamics at the settled state: contacts carry the weight, the root needs 0."""
+    from biosim.core import inverse
+
+    model = _box_model()
+    settled = _settle(model)
+    data = mujoco.MjData(model)
+    inverse.set_motion(model, data, settled.qpos.copy(), np.zeros(model.nv), np.zeros(model.nv))
+    reader = contact.ContactReader(model, GROUPS)
+    np.testing.assert_allclose(reader.wrenches(data)[0, :3], [0, 0, MASS * G], rtol=1e-4)
+    _, residual = inverse.actuator_solution(model, data)
+    assert np.abs(residual).max() < 1e-3 * MASS * G
+    # Lifted 1 cm at rest, nothing touches: the root must supply the whole weight itself.
+    lifted = settled.qpos.copy()
+    lifted[2] += 0.01
+    inverse.set_motion(model, data, lifted, np.zeros(model.nv), np.zeros(model.nv))
+    _, residual = inverse.actuator_solution(model, data)
+    np.testing.assert_allclose(residual[:3], [0, 0, MASS * G], rtol=1e-9)
+    world, _ = inverse.joint_reactions(model, data)
+    np.testing.assert_allclose(world[0, :3], [0, 0, MASS * G], rtol=1e-9)

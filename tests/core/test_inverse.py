@@ -197,3 +197,36 @@ def test_non_finite_reference_is_a_divergence() -> None:
     outcome = prescribe(model, mujoco.MjData(model), Bad(), sim, rec)
     assert outcome.diverged is not None and "not finite" in outcome.diverged.what
     assert rec.n == 26  # samples up to t = 0.25 s kept
+
+
+def test_gait_table_playback_through_inverse_dynamics() -> None:
+    """A periodic gait-table trajectory drives the chain; torques reproduce it forward."""
+    from biosim.common.gait import GaitTable, GaitTrajectory
+
+    table = GaitTable.from_csv_text(
+        "phase,percent,hip,knee\nIC,0,20,5\nMSt,20,0,5\nTSt,40,-15,3\nISw,66.5,10,55\n"
+        "TSw,93.5,16,4\n",
+        name="test",
+        source="test data",
+    )
+    traj = GaitTrajectory(table, period_s=1.0)
+    model = mujoco.MjModel.from_xml_string(CHAIN)
+    data = mujoco.MjData(model)
+    motion = inverse.JointTrajectoryMotion(model, ["hip", "knee"], traj.evaluate, sign=[1, -1])
+    motion.reset(model, data, np.random.default_rng(0))
+    sim = SimConfig(duration_s=1.0, timestep_s=1e-3, ctrl_dt_s=1e-2)
+    rec = Recorder(model, sim.n_control_steps + 1, record_qacc=True)
+    prescribe(model, data, motion, sim, rec)
+    arrays = rec.arrays()
+    # Table points are hit exactly (IC at t = 0, MSt at 0.2 s), with the knee's sign flipped.
+    np.testing.assert_allclose(np.degrees(arrays["qpos"][0]), [20, -5], atol=1e-9)
+    np.testing.assert_allclose(np.degrees(arrays["qpos"][20]), [0, -5], atol=1e-9)
+    derived = derive(model, arrays, {})
+    fwd = mujoco.MjData(model)
+    for i in (5, 50, 93):
+        fwd.qpos[:], fwd.qvel[:] = arrays["qpos"][i], arrays["qvel"][i]
+        fwd.ctrl[:] = derived["actuator_force"][i]
+        mujoco.mj_forward(model, fwd)
+        np.testing.assert_allclose(fwd.qacc, arrays["qacc"][i], atol=1e-8)
+    with pytest.raises(ValueError, match="no joint named 'ankle'"):
+        inverse.JointTrajectoryMotion(model, ["ankle"], traj.evaluate)

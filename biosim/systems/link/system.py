@@ -223,7 +223,7 @@ PAPER_CHECKS = (
         description="period of the rigid link vs 4 sqrt(J/(m g n l0)) K(sin^2(a/2))",
         unit="s",
         tolerance=0.005,
-        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        metric="period_s",
         expected=lambda run: kinematics.compound_pendulum_period(
             run.params, _amplitude(run.config)
         ),
@@ -240,7 +240,7 @@ PAPER_CHECKS = (
         description="small-swing period of a rigid uniform rod vs 2 pi / omega",
         unit="s",
         tolerance=0.005,
-        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        metric="period_s",
         expected=lambda run: (
             2
             * math.pi
@@ -260,7 +260,7 @@ PAPER_CHECKS = (
         unit="s",
         tolerance=0.01,
         kind="report",
-        measure=lambda run: kinematics.oscillation_period(run.time, _hinge(run)),
+        metric="period_s",
         expected=lambda run: kinematics.compound_pendulum_period(
             run.params, _amplitude(run.config)
         ),
@@ -272,7 +272,7 @@ PAPER_CHECKS = (
         description="settled length change hanging under gravity vs n m g / k",
         unit="m",
         tolerance=0.001,
-        measure=_final_length_change,
+        metric="length_change_final_m",
         expected=lambda run: kinematics.static_length_change(run.params),
         applies=lambda cfg: (
             cfg.variant == "deformable"
@@ -291,7 +291,7 @@ PAPER_CHECKS = (
         tolerance=ENERGY_DRIFT_TOL,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=energy_drift,
+        metric="energy_drift_relative",
         applies=_conservative,
     ),
     PaperCheck(

@@ -366,7 +366,7 @@ PAPER_CHECKS = (
         tolerance=PAPER_DISTANCE_M - DISTANCE_FLOOR_M,
         tolerance_kind="abs",
         comparison="at_least",
-        measure=distance_along_slope,
+        metric="distance_along_slope_m",
         applies=_paper_scenario,
     ),
     PaperCheck(
@@ -390,7 +390,7 @@ PAPER_CHECKS = (
         tolerance=0.0,
         tolerance_kind="abs",
         comparison="at_most",
-        measure=lambda run: float(trunk_touched(run)),
+        metric="trunk_touched_ground",
         applies=_bounding_run,
     ),
     PaperCheck(
@@ -402,7 +402,7 @@ PAPER_CHECKS = (
         tolerance=0.0,
         tolerance_kind="abs",
         comparison="at_least",
-        measure=phase_order_fraction,
+        metric="phase_order_fraction",
         applies=_bounding_run,
     ),
     PaperCheck(

@@ -195,3 +195,73 @@ def test_params_reject_unphysical_values() -> None:
         with pytest.raises(ConfigError):
             resolve(_config("deformable", params=bad))
     assert dataclasses.is_dataclass(LinkParams())
+
+
+# Prescribed motion: mj_inverse vs the corrected Eqs. 17-19, as a fraction of the peak [C].
+INVERSE_REL_TOL = 1e-4
+
+
+@pytest.mark.parametrize(
+    "variant,controller,params",
+    [
+        ("rigid", {"amplitude_deg": 50.0, "frequency_hz": 0.8}, {}),
+        (
+            "rigid",
+            {"amplitude_deg": 20.0, "offset_deg": 30.0},
+            {"hinge_damping_n_m_s_per_rad": 2.0},
+        ),
+        ("deformable", {"length_amplitude_m": 0.0}, {}),
+        ("deformable", {"length_amplitude_m": 0.015, "length_frequency_hz": 3.0}, {}),
+    ],
+)
+def test_prescribed_swing_inverse_dynamics_matches_the_equations(
+    variant: str, controller: dict, params: dict
+) -> None:
+    run = run_experiment(
+        resolve(
+            _config(
+                variant,
+                controller={"name": "prescribed_swing", **controller},
+                params=params,
+                sim={"duration_s": 2.0, "timestep_s": 1e-4, "ctrl_dt_s": 1e-3},
+            )
+        ),
+        write=False,
+    )
+    res = run.metrics["results"]
+    assert res["hinge_moment_max_error_fraction"] < INVERSE_REL_TOL
+    # Not a do-nothing pass: the moment the motion needs is large and the hinge carries the
+    # weight (plus the centripetal pull) of the whole link.
+    assert res["hinge_moment_peak_n_m"] > 1.0
+    weight = run.run.params.mass_kg * run.run.params.gravity_m_per_s2
+    assert res["hinge_reaction_force_peak_n"] > 0.99 * weight
+    if variant == "deformable":
+        assert res["com_axial_force_max_error_fraction"] < INVERSE_REL_TOL
+    assert all(c["passed"] for c in run.checks if c["kind"] == "gate")
+
+
+def test_prescribed_static_hang_reaction_is_the_weight() -> None:
+    """Held at 0 deg and at rest: the pole carries m g straight up and needs no moment."""
+    run = _run(
+        _config(
+            "rigid",
+            controller={"name": "prescribed_swing", "amplitude_deg": 0.0},
+            sim={"duration_s": 0.1, "timestep_s": 1e-4, "ctrl_dt_s": 1e-3},
+        )
+    )
+    p = run.params
+    hinge = run.model.joint(names.HINGE).id
+    np.testing.assert_allclose(
+        run.arrays["joint_reaction_world"][:, hinge, :3],
+        np.tile([0.0, 0.0, (p.mass_kg) * p.gravity_m_per_s2], (len(run.time), 1)),
+        atol=1e-9,
+    )
+    np.testing.assert_allclose(run.arrays["actuator_force"], 0.0, atol=1e-9)
+
+
+def test_prescribed_config_runs_and_passes_its_gates() -> None:
+    cfg = load_config("configs/link_prescribed.yaml", ["sim.duration_s=1.0"])
+    result = run_experiment(cfg, write=False)
+    gates = [c for c in result.checks if c["kind"] == "gate"]
+    assert {c["name"] for c in gates} >= {"inverse_hinge_moment", "inverse_com_axial_force"}
+    assert all(c["passed"] for c in gates)
