@@ -1,8 +1,9 @@
-"""``biosim`` command line: ``run``, ``build``, ``list``.
+"""``biosim`` command line: ``run``, ``compare``, ``build``, ``list``.
 
-Exit status: 0 success, 1 ``build --check`` found drift or a paper gate failed with
-``--strict``, 2 invalid input (config, parameter, output path, model build), 3 the simulation
-diverged (its run directory is still written, with ``"status": "diverged"``).
+Exit status: 0 success, 1 ``build --check`` found drift or a paper (``run``) or comparison
+(``compare``) gate failed with ``--strict``, 2 invalid input (config, parameter, output path,
+model build), 3 the simulation diverged (its run directory is still written, with
+``"status": "diverged"``).
 """
 
 from __future__ import annotations
@@ -12,11 +13,25 @@ from biosim._gl import ensure_headless_gl
 ensure_headless_gl()  # before anything imports mujoco
 
 import argparse  # noqa: E402
+import signal  # noqa: E402
 import sys  # noqa: E402
+import threading  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 EXIT_OK, EXIT_DRIFT, EXIT_INPUT, EXIT_DIVERGED = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143  # 128 + SIGINT, 128 + SIGTERM
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread as Ctrl-C raises KeyboardInterrupt: the run
+    directory's ``with`` blocks clean up on the way out."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    # One message, and a second SIGTERM does not interrupt the cleanup of the first.
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    raise _Terminated
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -40,11 +55,50 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="no progress bar, no check table")
     r.add_argument("--strict", action="store_true", help="exit 1 when a paper gate fails")
 
+    c = sub.add_parser("compare", help="run two configs of one system and compare them")
+    c.add_argument("config_a", help="YAML experiment file of run A")
+    c.add_argument("config_b", help="YAML experiment file of run B (same system)")
+    for flag, dest, which in (
+        ("--set", "overrides", "both configs"),
+        ("--set-a", "overrides_a", "config A only"),
+        ("--set-b", "overrides_b", "config B only"),
+    ):
+        c.add_argument(
+            flag,
+            dest=dest,
+            action="extend",
+            nargs="+",
+            default=[],
+            metavar="KEY.PATH=VALUE",
+            help=f"override values of {which} (repeatable)",
+        )
+    c.add_argument(
+        "--out",
+        type=Path,
+        help="comparison directory to create (must not exist); "
+        "default runs/compare-<stem A>-vs-<stem B>-<time>",
+    )
+    c.add_argument("--no-video", action="store_true", help="skip video rendering")
+    c.add_argument("--quiet", action="store_true", help="no progress bars, no summary")
+    c.add_argument("--strict", action="store_true", help="exit 1 when a comparison gate fails")
+    c.add_argument(
+        "--signals",
+        metavar="NAME,NAME",
+        help="signals to overlay (joint, signal, telemetry/<name> or CSV column names); "
+        "default: the system's compare_signals, else the first 3 joint coordinates",
+    )
+
     b = sub.add_parser("build", help="write models/<system>/<variant>.xml from the builders")
     b.add_argument("systems", nargs="*", help="systems to build (default: all)")
     b.add_argument("--all", action="store_true", help="build every registered system")
     b.add_argument("--check", action="store_true", help="fail if committed files differ")
-    b.add_argument("--models-dir", type=Path, default=Path("models"))
+    b.add_argument(
+        "--models-dir",
+        type=Path,
+        default=None,
+        help="default: the models/ folder next to the biosim package (the repository's), "
+        "else ./models",
+    )
 
     ls = sub.add_parser("list", help="systems, variants, controllers and the configs using them")
     ls.add_argument("--configs-dir", type=Path, default=Path("configs"))
@@ -59,9 +113,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     from biosim.core.loop import route_mujoco_warnings_to_stderr
 
     route_mujoco_warnings_to_stderr()
+    # SIGTERM is handled like Ctrl-C; signal handlers can only be set from the main thread.
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main else None
     try:
         if args.command == "run":
             return _run(args)
+        if args.command == "compare":
+            return _compare(args)
         if args.command == "build":
             return _build(args)
         return _list(args)
@@ -70,7 +129,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INPUT
     except KeyboardInterrupt:
         print("biosim: interrupted; no run directory was written", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except _Terminated:
+        print("biosim: terminated (SIGTERM); no run directory was written", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -95,6 +160,36 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _compare(args: argparse.Namespace) -> int:
+    from biosim.compare import plan_comparison, run_comparison
+    from biosim.core.checks import format_table
+
+    plan = plan_comparison(
+        args.config_a,
+        args.config_b,
+        args.overrides,
+        args.overrides_a,
+        args.overrides_b,
+        signals=None if args.signals is None else args.signals.split(","),
+        out_dir=args.out,
+    )
+    progress = not args.quiet and sys.stderr.isatty()
+    result = run_comparison(plan, video=False if args.no_video else None, progress=progress)
+    if not args.quiet:
+        print(f"run A: {result.run_a.run_dir}")
+        print(f"run B: {result.run_b.run_dir}")
+        print(format_table(result.checks, empty="comparison checks: none for this pair"))
+    print(f"comparison directory: {result.out_dir}")
+    for which, run in result.diverged:
+        print(f"biosim: run {which} {run.diverged}", file=sys.stderr)
+    if result.diverged:
+        print(f"biosim: data up to the divergence kept in {result.out_dir}", file=sys.stderr)
+        return EXIT_DIVERGED
+    if args.strict and not result.gates_passed:
+        return EXIT_DRIFT
+    return EXIT_OK
+
+
 def _build(args: argparse.Namespace) -> int:
     from biosim.errors import ConfigError
     from biosim.models import model_files
@@ -104,26 +199,39 @@ def _build(args: argparse.Namespace) -> int:
     for n in names:
         if n not in SYSTEMS:
             raise ConfigError("system", n, "one of " + ", ".join(SYSTEMS))
-    drift = []
+    models_dir = args.models_dir if args.models_dir is not None else _default_models_dir()
+    drift, missing = [], []
     for rel, text in model_files(names):
-        path = args.models_dir / rel
+        path = models_dir / rel
         if args.check:
-            if not path.is_file() or path.read_text() != text:
+            if not path.is_file():
+                missing.append(str(path))
+            elif path.read_text() != text:
                 drift.append(str(path))
             continue
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
         print(f"wrote {path}")
-    if drift:
-        print(
-            "biosim: models differ from the builders (run 'biosim build --all'): "
-            + ", ".join(drift),
-            file=sys.stderr,
-        )
+    for what, paths in (("missing", missing), ("differ from the builders", drift)):
+        if paths:
+            print(
+                f"biosim: models {what} (run 'biosim build --all'): " + ", ".join(paths),
+                file=sys.stderr,
+            )
+    if drift or missing:
         return EXIT_DRIFT
     if args.check:
         print(f"models up to date: {', '.join(names)}")
     return EXIT_OK
+
+
+def _default_models_dir() -> Path:
+    """``models/`` next to the ``biosim`` package (the repository's) when there is one, so
+    ``biosim build`` works from any folder; else ``./models``."""
+    import biosim
+
+    repo = Path(biosim.__file__).resolve().parents[1] / "models"
+    return repo if repo.is_dir() else Path("models")
 
 
 def _list(args: argparse.Namespace) -> int:

@@ -27,9 +27,12 @@ from typing import Any
 import yaml
 
 from biosim.core.schema import (
+    MAX_CONFIG_BYTES,
+    MAX_OVERRIDE_CHARS,
     ExperimentConfig,
     OutputConfig,
     SimConfig,
+    YAMLInputError,
     parse_yaml,
     plain,
     validate,
@@ -48,13 +51,22 @@ def read_yaml_file(path: str | Path) -> dict[str, Any]:
     p = Path(path)
     if not p.is_file():
         raise ConfigError("", str(path), "an existing YAML config file")
+    too_big = f"a config file of at most {MAX_CONFIG_BYTES} bytes"
     try:
-        data = parse_yaml(p.read_text())
+        if p.stat().st_size > MAX_CONFIG_BYTES:
+            raise ConfigError("", str(path), too_big)
+        with p.open("rb") as f:
+            raw = f.read(MAX_CONFIG_BYTES + 1)  # the file may grow after stat()
+    except OSError as exc:
+        raise ConfigError("", str(path), f"a readable YAML config file ({exc.strerror})") from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise ConfigError("", str(path), too_big)
+    try:
+        data = parse_yaml(raw.decode("utf-8"))
+    except YAMLInputError as exc:
+        raise ConfigError(exc.key, str(path), _yaml_problem(exc)) from None
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        problem = getattr(exc, "problem", None) or "unparseable text"
-        raise ConfigError("", str(path), f"valid YAML: {problem}{where}") from None
+        raise ConfigError("", str(path), "valid YAML: " + _yaml_problem(exc)) from None
     except UnicodeDecodeError:
         raise ConfigError("", str(path), "a UTF-8 YAML text file") from None
     if not isinstance(data, dict):
@@ -62,10 +74,21 @@ def read_yaml_file(path: str | Path) -> dict[str, Any]:
     return data
 
 
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """What the parser refused and where (line and column of the text)."""
+    mark = getattr(exc, "problem_mark", None)
+    where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+    return f"{getattr(exc, 'problem', None) or 'unparseable text'}{where}"
+
+
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
     """Apply ``--set a.b=c`` overrides; values are parsed as YAML (``1e-3`` is a float)."""
     out = copy.deepcopy(data)
     for item in overrides:
+        if len(item) > MAX_OVERRIDE_CHARS:
+            raise ConfigError(
+                "--set", item, f"key.path=value of at most {MAX_OVERRIDE_CHARS} chars"
+            )
         if "=" not in item:
             raise ConfigError("--set", item, "key.path=value")
         path, raw = item.split("=", 1)
@@ -74,8 +97,13 @@ def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str,
             raise ConfigError("--set", item, "key.path=value with a non-empty key path")
         try:
             value = parse_yaml(raw)
-        except yaml.YAMLError:
-            raise ConfigError(path, raw, "a YAML scalar, list or mapping") from None
+        except YAMLInputError as exc:
+            key = f"{path}.{exc.key}" if exc.key else path
+            raise ConfigError(key, raw, _yaml_problem(exc)) from None
+        except yaml.YAMLError as exc:
+            raise ConfigError(
+                path, raw, "a YAML scalar, list or mapping: " + _yaml_problem(exc)
+            ) from None
         node = out
         for i, k in enumerate(keys[:-1]):
             nxt = node.get(k)

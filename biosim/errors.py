@@ -14,6 +14,28 @@ from collections.abc import Sequence
 
 import numpy as np
 
+#: Longest echo of a user-given value (or key) in an error message; longer ones are cut.
+MAX_ECHO_CHARS = 80
+#: Longest one-line message of a :class:`BuildError` (MuJoCo's compiler errors can be long).
+MAX_MESSAGE_CHARS = 400
+
+
+def one_line(text: object, limit: int | None = None) -> str:
+    """``text`` on one line (whitespace runs collapsed), cut to ``limit`` characters."""
+    s = " ".join(str(text).split())
+    if limit is not None and len(s) > limit:
+        s = s[: max(0, limit - 3)] + "..."
+    return s
+
+
+def echo(value: object) -> str:
+    """``repr(value)`` for an error message: one line, at most :data:`MAX_ECHO_CHARS`."""
+    try:
+        text = repr(value)
+    except RecursionError:  # a structure nested too deep to print
+        text = f"<{type(value).__name__}>"
+    return one_line(text, MAX_ECHO_CHARS)
+
 
 class BiosimError(Exception):
     """Base class of every error the CLI reports as one line."""
@@ -33,12 +55,21 @@ class ConfigError(BiosimError):
         self.key = key
         self.value = value
         self.expected = expected
-        where = f"'{key}'" if key else "config"
-        super().__init__(f"{where} = {value!r}: expected {expected}")
+        # One line whatever was given: the key and value are user input (cut to
+        # MAX_ECHO_CHARS), the expectation is ours (lists of known keys stay whole).
+        where = f"'{one_line(key, MAX_ECHO_CHARS)}'" if key else "config"
+        super().__init__(f"{where} = {echo(value)}: expected {one_line(expected)}")
 
 
 class BuildError(BiosimError):
-    """A builder could not turn parameters into a valid MuJoCo model."""
+    """A builder could not turn parameters into a valid MuJoCo model.
+
+    The message is made one line and cut to :data:`MAX_MESSAGE_CHARS` (MuJoCo's compiler
+    errors span several lines).
+    """
+
+    def __init__(self, message: object = "") -> None:
+        super().__init__(one_line(message, MAX_MESSAGE_CHARS))
 
 
 class SimulationDiverged(BiosimError):
@@ -54,8 +85,21 @@ class SimulationDiverged(BiosimError):
         self.time = time
         self.what = what
         self.state = state
-        parts = ", ".join(
-            f"{k}={np.array2string(np.asarray(v), precision=4, threshold=12)}"
-            for k, v in state.items()
+        parts = ", ".join(f"{k}={compact_array(v)}" for k, v in state.items())
+        super().__init__(
+            f"diverged after t={time:.6g}: {one_line(what, 300)}; last finite state: "
+            + (parts or "none recorded")
         )
-        super().__init__(f"diverged after t={time:.6g}: {what}; last finite state: {parts}")
+
+
+def compact_array(values: Sequence[float], edge: int = 4, limit: int = 160) -> str:
+    """A state vector on one short line: 4 significant digits, long vectors elided in the
+    middle (``[a, b, c, d, ..., w, x, y, z] (n=40)``)."""
+    a = np.asarray(values, dtype=float).ravel()
+    items = [f"{x:.4g}" for x in a]
+    if len(items) > 2 * edge + 1:
+        items = [*items[:edge], "...", *items[-edge:]]
+    text = "[" + ", ".join(items) + "]"
+    if len(a) > 2 * edge + 1:
+        text += f" (n={len(a)})"
+    return one_line(text, limit)

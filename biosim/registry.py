@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     import mujoco
     import numpy as np
 
-    from biosim.core.checks import PaperCheck
+    from biosim.core.checks import ComparisonCheck, PaperCheck
     from biosim.core.contact import ContactGroups
     from biosim.core.controller import Controller
     from biosim.core.record import RunData
@@ -80,6 +80,10 @@ class SystemEntry:
         contact_groups: optional ``contact_groups(params, variant) -> ContactGroups``; when
             given, every run records ground-reaction force and moment, COP, ZMP and stance
             per group (:mod:`biosim.core.contact`).
+        comparison_checks: claims about a pair of runs of this system, evaluated by
+            ``biosim compare A B`` on the two runs' ``metrics.json`` (e.g. rigid vs deformable).
+        compare_signals: signals ``biosim compare`` overlays by default (signal, telemetry,
+            joint or CSV column names); empty: the first 3 recorded joint coordinates.
     """
 
     name: str
@@ -100,6 +104,8 @@ class SystemEntry:
     check_config: Callable[[ExperimentConfig], None] = _no_check
     extras: Callable[[RunData, Any], None] | None = None
     contact_groups: Callable[[Any, str], ContactGroups] | None = None
+    comparison_checks: tuple[ComparisonCheck, ...] = ()
+    compare_signals: tuple[str, ...] = ()
 
 
 # name -> "module:attribute"; import happens on first lookup.
@@ -107,6 +113,7 @@ _ENTRIES: dict[str, str] = {
     "link": "biosim.systems.link.system:SYSTEM",
     "centipede": "biosim.systems.centipede.system:SYSTEM",
     "quadruped": "biosim.systems.quadruped.system:SYSTEM",
+    "exoskeleton": "biosim.systems.exoskeleton.system:SYSTEM",
 }
 
 

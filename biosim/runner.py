@@ -1,15 +1,18 @@
 """One experiment from a validated config to a complete run directory.
 
 Order matters for "nothing is lost, nothing half-written": everything that can be rejected
-(config, output path, model build) is checked before the run directory is created; the run
-directory is assembled in a temporary sibling and renamed into place at the end, including
-for a diverged run, whose data up to the divergence is kept.
+(config, output path, model build, camera, resource limits) is checked before the run
+directory is claimed; the claim is an empty folder made with ``os.mkdir`` (atomic: two runs
+never get the same one), and the run is assembled in a temporary sibling unique to the run and
+renamed onto the claim at the end, including for a diverged run, whose data up to the
+divergence is kept. Any exception, Ctrl-C or SIGTERM removes both again.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import datetime as _dt
+import os
 import platform
 import subprocess
 import sys
@@ -30,14 +33,23 @@ from biosim.core.record import (
     RunData,
     RunDirectory,
     derive,
+    release_run_dir,
+    reserve_run_dir,
     write_csv,
     write_json,
     write_npz,
 )
-from biosim.core.schema import ExperimentConfig
+from biosim.core.schema import ExperimentConfig, plain
 from biosim.core.spec_utils import apply_sim_options, compile_spec
-from biosim.errors import BuildError, ConfigError, SimulationDiverged
+from biosim.errors import BuildError, ConfigError, SimulationDiverged, one_line
 from biosim.registry import SYSTEMS, SystemEntry
+
+#: Most memory the recorded state of one run may take (samples x state size x 8 bytes).
+MAX_RECORD_BYTES = 2 << 30
+
+# What a builder or initializer raises for numbers it cannot use (1e300 m, a zero length):
+# reported as invalid input (exit 2) in one line, never as a traceback.
+_NUMERIC_ERRORS = (ArithmeticError, ValueError, mujoco.FatalError)
 
 
 @dataclasses.dataclass
@@ -68,11 +80,34 @@ def build_model(cfg: ExperimentConfig) -> tuple[str, mujoco.MjModel]:
     significant digits, so this is what makes ``model.xml`` the exact model that ran.
     """
     entry = SYSTEMS[cfg.system]
-    spec = entry.build(cfg.params, cfg.variant)
-    apply_sim_options(spec, cfg.sim)
-    compile_spec(spec)  # compiler errors point at the builder's .info strings
-    xml = spec.to_xml()
-    return xml, mujoco.MjModel.from_xml_string(xml)
+    try:
+        spec = entry.build(cfg.params, cfg.variant)
+        apply_sim_options(spec, cfg.sim)
+        compile_spec(spec)  # compiler errors point at the builder's .info strings
+        xml = spec.to_xml()
+        return xml, mujoco.MjModel.from_xml_string(xml)
+    except (BuildError, *_NUMERIC_ERRORS) as exc:
+        raise BuildError(
+            f"{cfg.system} ({cfg.variant}) cannot be built with {_given(cfg, 'params')}: "
+            + _describe(exc)
+        ) from None
+
+
+def _describe(exc: BaseException) -> str:
+    text = one_line(exc)
+    return text if isinstance(exc, BuildError) else f"{type(exc).__name__}: {text}"
+
+
+def _given(cfg: ExperimentConfig, *sections: str) -> str:
+    """The keys of ``sections`` that differ from the system's defaults, ``key=value`` each:
+    the likely culprits when a build fails."""
+    entry = SYSTEMS[cfg.system]
+    defaults = {"params": entry.params_cls(), "initial": entry.initial_cls()}
+    out = []
+    for sec in sections:
+        given, default = plain(getattr(cfg, sec)), plain(defaults[sec])
+        out += [f"{sec}.{k}={v!r}" for k, v in given.items() if default.get(k) != v]
+    return ", ".join(out) if out else f"the default {' and '.join(sections)}"
 
 
 def system_signals(entry: SystemEntry, model: mujoco.MjModel, cfg: ExperimentConfig) -> dict:
@@ -96,13 +131,69 @@ def prepare(
     entry = SYSTEMS[cfg.system]
     rng = np.random.default_rng(cfg.seed)
     data = mujoco.MjData(model)
-    entry.initialize(model, data, cfg.params, cfg.initial, cfg.variant, rng)
-    mujoco.mj_forward(model, data)
-    controller = entry.controllers[cfg.controller_name].make(
-        cfg.controller, cfg.params, cfg.variant, model
-    )
-    controller.reset(model, data, rng)
+    try:
+        entry.initialize(model, data, cfg.params, cfg.initial, cfg.variant, rng)
+        mujoco.mj_forward(model, data)
+        controller = entry.controllers[cfg.controller_name].make(
+            cfg.controller, cfg.params, cfg.variant, model
+        )
+        controller.reset(model, data, rng)
+    except (BuildError, *_NUMERIC_ERRORS) as exc:
+        raise BuildError(
+            f"{cfg.system} ({cfg.variant}): initial state and controller "
+            f"'{cfg.controller_name}' cannot be set up with {_given(cfg, 'params', 'initial')}: "
+            + _describe(exc)
+        ) from None
     return data, controller, rng
+
+
+def check_resources(cfg: ExperimentConfig, model: mujoco.MjModel, prescribed: bool) -> None:
+    """Refuse a run whose recorded state would not fit :data:`MAX_RECORD_BYTES`.
+
+    The number of physics steps is capped by :class:`~biosim.core.schema.SimConfig` itself;
+    the memory needs the model's state size, so it is checked here, before the recorder
+    allocates anything.
+    """
+    n_samples = cfg.sim.n_control_steps + 1
+    need = Recorder.nbytes(model, n_samples, record_qacc=prescribed)
+    if need > MAX_RECORD_BYTES:
+        per = need // n_samples
+        raise ConfigError(
+            "sim.duration_s",
+            cfg.sim.duration_s,
+            f"a run whose recorded state fits {MAX_RECORD_BYTES / 2**30:.3g} GiB: {n_samples} "
+            f"samples (duration_s / ctrl_dt_s + 1) x {per} bytes = {need / 2**30:.3g} GiB; "
+            "shorten the run or raise sim.ctrl_dt_s",
+        )
+
+
+def check_output_path(path: Path, key: str, value: object, must_not_exist: bool = True) -> None:
+    """Cheap checks of a run directory path, before anything is built: it must not exist
+    (unless a free sibling name will do, ``must_not_exist=False``), and its nearest existing
+    ancestor must be a writable folder. :func:`claim_run_dir` makes the definitive check (it
+    creates the folder)."""
+    if must_not_exist and os.path.lexists(path):
+        raise ConfigError(key, value, "a run directory that does not exist yet")
+    p = path.parent
+    while not os.path.lexists(p) and p != p.parent:
+        p = p.parent
+    if not p.is_dir():
+        raise ConfigError(key, value, f"a path under a folder ('{p}' is not a folder)")
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise ConfigError(key, value, f"a path under a writable folder ('{p}' is not writable)")
+
+
+def claim_run_dir(path: Path, key: str, value: object, unique: bool) -> tuple[Path, list[Path]]:
+    """:func:`~biosim.core.record.reserve_run_dir`, with failures as :class:`ConfigError`."""
+    try:
+        return reserve_run_dir(path, unique=unique)
+    except FileExistsError:
+        raise ConfigError(key, value, "a run directory that does not exist yet") from None
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise ConfigError(
+            key, value, f"a run directory that can be created and written ({why})"
+        ) from None
 
 
 def default_run_dir(cfg: ExperimentConfig) -> Path:
@@ -138,16 +229,54 @@ def run_experiment(
         ``metrics.json`` (``"status": "diverged"``).
 
     Raises:
-        ConfigError: the output path exists.
-        BuildError: the model does not compile.
+        ConfigError: the output path exists or cannot be created, the camera is not in the
+            model, the recorded state would exceed :data:`MAX_RECORD_BYTES`.
+        BuildError: the model does not compile, or the builder, initializer or controller
+            cannot use the parameters.
     """
     entry = SYSTEMS[cfg.system]
-    final = Path(out_dir) if out_dir is not None else default_run_dir(cfg)
-    if write and final.exists():
-        raise ConfigError("--out", str(final), "a run directory that does not exist yet")
+    explicit = out_dir is not None
+    final = Path(out_dir) if explicit else default_run_dir(cfg)
+    key, value = ("--out", str(final)) if explicit else ("output.dir", cfg.output.dir)
+    if write:
+        check_output_path(final, key, value, must_not_exist=explicit)
+    want_video = cfg.output.video if video is None else video
     t_start = _time.perf_counter()
     xml, model = build_model(cfg)
+    if want_video or cfg.output.camera is not None:
+        from biosim.core.render import make_camera
+
+        make_camera(model, cfg.output.camera or entry.camera)  # a missing camera: exit 2 now
     data, controller, _ = prepare(cfg, model)
+    prescribed = isinstance(controller, PrescribedMotion)
+    check_resources(cfg, model, prescribed)
+    if not write:
+        return _simulate_and_write(cfg, entry, xml, model, data, controller, None, None, progress)
+    final, created = claim_run_dir(final, key, value, unique=not explicit)
+    try:
+        result = _simulate_and_write(
+            cfg, entry, xml, model, data, controller, final, want_video, progress, t_start
+        )
+    except BaseException:  # Ctrl-C and SIGTERM too: give the claim back
+        release_run_dir(final, created)
+        raise
+    return result
+
+
+def _simulate_and_write(
+    cfg: ExperimentConfig,
+    entry: SystemEntry,
+    xml: str,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    controller: Controller,
+    final: Path | None,
+    want_video: bool | None,
+    progress: bool,
+    t_start: float | None = None,
+) -> RunResult:
+    """The run proper: record, derive, metrics; write the claimed ``final`` unless ``None``."""
+    t_start = _time.perf_counter() if t_start is None else t_start
     prescribed = isinstance(controller, PrescribedMotion)
     recorder = Recorder(model, cfg.sim.n_control_steps + 1, record_qacc=prescribed)
     outcome = simulate(model, data, controller, cfg.sim, recorder, progress=progress)
@@ -167,20 +296,21 @@ def run_experiment(
     )
     metrics = _metrics(entry, run, outcome)
     result = RunResult(None, run, metrics, outcome.diverged)
-    if not write:
+    if final is None:
         return result
 
-    with RunDirectory(final) as tmp:
+    rundir = RunDirectory(final, reserved=True)
+    with rundir as tmp:
         (tmp / "config.yaml").write_text(cfg.to_yaml())
         (tmp / "model.xml").write_text(xml)
         write_npz(tmp / "timeseries.npz", arrays)
         write_csv(tmp / "timeseries.csv", model, arrays)
         write_json(tmp / "metrics.json", metrics)
         if cfg.output.plots and entry.plots is not None and len(run.time) > 1:
-            entry.plots(run, tmp)
+            _optional_output("plots", entry.plots, run, tmp)
         if entry.extras is not None:
-            entry.extras(run, tmp)
-        want_video = cfg.output.video if video is None else video
+            _optional_output("extra files", entry.extras, run, tmp)
+        want_video = cfg.output.video if want_video is None else want_video
         n_frames = 0
         if want_video:
             from biosim.core.render import render_frames, write_video
@@ -193,8 +323,17 @@ def run_experiment(
             n_frames = write_video(tmp / "video.mp4", frames, o.fps)
         wall = _time.perf_counter() - t_start
         write_json(tmp / "provenance.json", _provenance(cfg, outcome, wall, n_frames))
-    result.run_dir = final
+    result.run_dir = rundir.final  # the claim, or a free sibling had it been taken after all
     return result
+
+
+def _optional_output(what: str, fn: Any, run: RunData, folder: Path) -> None:
+    """A system's plots or extra files: a failure (a run too short to plot) is a warning on
+    stderr, never the loss of the run's data."""
+    try:
+        fn(run, folder)
+    except Exception as exc:  # noqa: BLE001 - the data and metrics are written regardless
+        print(f"biosim: warning: {what} not written: {_describe(exc)}"[:300], file=sys.stderr)
 
 
 def _metrics(entry: SystemEntry, run: RunData, outcome: Any) -> dict[str, Any]:
@@ -216,11 +355,18 @@ def _metrics(entry: SystemEntry, run: RunData, outcome: Any) -> dict[str, Any]:
         }
     try:
         out["results"] = dict(entry.metrics(run))
-    except Exception as exc:  # noqa: BLE001 - partial (diverged) data may not support a metric
-        if run.status == "ok":
-            raise
-        out["results"] = {"error": f"metrics not computable on partial data: {exc}"}
-    out["paper_checks"] = evaluate_checks(entry.paper_checks, run, out["results"])
+    except Exception as exc:  # noqa: BLE001 - a short or partial run may not support a metric
+        what = "partial (diverged) data" if outcome.diverged else "this run"
+        out["results"] = {"not_applicable": f"metrics not computable on {what}: {_describe(exc)}"}
+    if outcome.diverged:
+        # Partial data says nothing about the paper's claims: list them, evaluate none.
+        out["paper_checks"] = [
+            c.not_evaluated("not evaluated: run diverged")
+            for c in entry.paper_checks
+            if c.applies(cfg)
+        ]
+    else:
+        out["paper_checks"] = evaluate_checks(entry.paper_checks, run, out["results"])
     gates = [c for c in out["paper_checks"] if c["kind"] == "gate"]
     out["gates_passed"] = all(c["passed"] for c in gates)
     return out

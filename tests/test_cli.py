@@ -142,7 +142,7 @@ def test_divergence_exits_3_and_keeps_partial_data(
 ) -> None:
     code, out = _run(
         tmp_path,
-        "--set", "params.stiffness_n_per_m=1.0e12",
+        "--set", "params.stiffness_n_per_m=1.0e9",
         "--set", "sim.timestep_s=1.0e-3",
         "--set", "sim.integrator=Euler",
         "--set", "params.coupling_timeconst_s=0.002",

@@ -67,6 +67,11 @@ class SegmentSpec:
         end_mass_kg, body_mass_kg: marker masses of the distal end and the hinge body.
         coupling_timeconst_s: solref time constant of the equality (> 2 timesteps).
         hinge_damping_n_m_s_per_rad: viscous damping of the hinge.
+        coupling_dampratio: solref damping ratio of the equality. 1 (MuJoCo's default) is
+            critically damped and dissipates energy while the coupling is violated; a small
+            value makes the coupling nearly conservative (measured in the exoskeleton tests).
+        coupling_impedance: solimp d0 = dwidth of the equality (0 < d < 1): the closer to 1,
+            the smaller the violation under load and the energy its damping dissipates.
     """
 
     rest_length_m: float
@@ -79,16 +84,23 @@ class SegmentSpec:
     body_mass_kg: float = 1e-4
     coupling_timeconst_s: float = 1e-3
     hinge_damping_n_m_s_per_rad: float = 0.0
+    coupling_dampratio: float = 1.0
+    coupling_impedance: float = 0.99
 
 
 @dataclasses.dataclass(frozen=True)
 class Segment:
-    """The elements one call added; ``distal`` is where the next segment attaches."""
+    """The elements one call added.
+
+    The next segment attaches to ``distal`` at ``distal_pos`` (in ``distal``'s frame): the
+    end body's origin for a deformable segment, l0 along the segment for a rigid one.
+    """
 
     body: mujoco.MjsBody
     hinge: mujoco.MjsJoint
     distal: mujoco.MjsBody
     com_body: mujoco.MjsBody
+    distal_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 def add_variable_length_segment(
@@ -152,7 +164,9 @@ def add_variable_length_segment(
         spec_utils.set_inertia(body, seg.mass_kg, along(n * l0), _iso(seg.inertia_com_kg_m2))
         tip = body.add_site(name=names.tip_site, pos=along(l0), size=[0.012, 0, 0])
         tip.rgba = [1, 0.3, 0.2, 1]
-        return Segment(body=body, hinge=hinge, distal=body, com_body=body)
+        return Segment(
+            body=body, hinge=hinge, distal=body, com_body=body, distal_pos=tuple(along(l0))
+        )
 
     spec_utils.set_inertia(body, seg.body_mass_kg, [0, 0, 0], _iso(TINY_INERTIA))
     com = body.add_body(name=names.com_body, pos=along(n * l0))
@@ -187,10 +201,10 @@ def add_variable_length_segment(
         name1=names.slide,
         name2=names.com_slide,
         data=[0.0, 1.0 / n, 0.0, 0.0, 0.0] + [0.0] * 7,
-        solref=[seg.coupling_timeconst_s, 1.0],
+        solref=[seg.coupling_timeconst_s, seg.coupling_dampratio],
         # Impedance 0.99 (MuJoCo's default is 0.9-0.95): the coupling then sags under the
         # end's free-fall acceleration by g tc^2 (1-d) d ~ 1e-7 m instead of ~1e-6 m.
-        solimp=[0.99, 0.99, 0.001, 0.5, 2.0],
+        solimp=[seg.coupling_impedance, seg.coupling_impedance, 0.001, 0.5, 2.0],
     )
     eq.info = f"segments: '{names.coupling}' keeps the COM at n*l: dl = s / n"
     return Segment(body=body, hinge=hinge, distal=end, com_body=com)

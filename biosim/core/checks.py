@@ -3,6 +3,10 @@
 A :class:`PaperCheck` says what the paper claims (value, source table/equation), how the same
 quantity is measured on a run, the tolerance, and whether it is a *gate* (asserted by tests;
 a failing gate fails the run's check table) or a *report* (shown honestly, never tuned).
+
+A :class:`ComparisonCheck` is the same kind of claim about a *pair* of runs (``biosim
+compare``): it reads both runs' ``metrics.json`` dicts, e.g. the ratio of one metric between a
+rigid and a deformable variant.
 """
 
 from __future__ import annotations
@@ -77,35 +81,62 @@ class PaperCheck:
             else:
                 sim = float(self.measure(run))
         except Exception as exc:  # noqa: BLE001 - a broken measurement is reported, not fatal
-            return self._row(math.nan, math.nan, False, f"not measurable: {exc}")
-        tol_abs = self.tolerance * abs(ref) if self.tolerance_kind == "rel" else self.tolerance
-        if not (math.isfinite(sim) and math.isfinite(ref)):
-            passed = False
-        elif self.comparison == "within":
-            passed = abs(sim - ref) <= tol_abs
-        elif self.comparison == "at_least":
-            passed = sim >= ref - tol_abs
-        else:
-            passed = sim <= ref + tol_abs
-        return self._row(ref, sim, passed, "")
+            # e.g. a run too short for the quantity: "not applicable", not a traceback.
+            why = _not_applicable(results, self.metric) or (
+                exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+            )
+            return self.not_evaluated(f"not applicable: {why}")
+        return self._row(ref, sim, _passes(self, sim, ref), "")
+
+    def not_evaluated(self, note: str) -> dict[str, Any]:
+        """The row of a check that was not evaluated (a diverged run, a quantity the run cannot
+        give): ``passed`` is ``False``, ``evaluated`` is ``False``, ``note`` says why."""
+        ref = math.nan if self.expected else float(self.paper_value)
+        return {**self._row(ref, math.nan, False, note), "evaluated": False}
 
     def _row(self, ref: float, sim: float, passed: bool, note: str) -> dict[str, Any]:
-        err = (sim - ref) / ref if ref != 0.0 and math.isfinite(ref) else math.nan
-        return {
-            "name": self.name,
-            "source": self.source,
-            "description": self.description,
-            "kind": self.kind,
-            "comparison": self.comparison,
-            "paper_value": ref,
-            "simulated_value": sim,
-            "unit": self.unit,
-            "relative_error": err,
-            "tolerance": self.tolerance,
-            "tolerance_kind": self.tolerance_kind,
-            "passed": bool(passed),
-            "note": note,
-        }
+        return {**_check_row(self, ref, sim, passed, note), "evaluated": True}
+
+
+def _passes(check: Any, sim: float, ref: float) -> bool:
+    """``check``'s comparison of ``sim`` with ``ref`` under its tolerance (non-finite fails)."""
+    tol_abs = check.tolerance * abs(ref) if check.tolerance_kind == "rel" else check.tolerance
+    if not (math.isfinite(sim) and math.isfinite(ref)):
+        return False
+    if check.comparison == "within":
+        return abs(sim - ref) <= tol_abs
+    if check.comparison == "at_least":
+        return sim >= ref - tol_abs
+    return sim <= ref + tol_abs
+
+
+def _check_row(check: Any, ref: float, sim: float, passed: bool, note: str) -> dict[str, Any]:
+    """One row of a check table (``metrics.json`` ``paper_checks``, ``comparison.json``)."""
+    err = (sim - ref) / ref if ref != 0.0 and math.isfinite(ref) else math.nan
+    return {
+        "name": check.name,
+        "source": check.source,
+        "description": check.description,
+        "kind": check.kind,
+        "comparison": check.comparison,
+        "paper_value": ref,
+        "simulated_value": sim,
+        "unit": check.unit,
+        "relative_error": err,
+        "tolerance": check.tolerance,
+        "tolerance_kind": check.tolerance_kind,
+        "passed": bool(passed),
+        "note": note,
+    }
+
+
+def _not_applicable(results: Mapping[str, Any] | None, key: str | None) -> str | None:
+    """Why metric ``key`` was not computed, where the metrics say so: ``results`` holds
+    ``"not_applicable"``, a reason for all of them or a mapping of metric key -> reason."""
+    why = results.get("not_applicable") if isinstance(results, Mapping) else None
+    if isinstance(why, Mapping):
+        why = why.get(key) if key is not None else None
+    return str(why) if why else None
 
 
 def _lookup(results: Mapping[str, Any] | None, key: str) -> Any:
@@ -131,10 +162,141 @@ def evaluate_checks(
     return [c.evaluate(run, results) for c in checks if c.applies(run.config)]
 
 
-def format_table(rows: Sequence[dict[str, Any]]) -> str:
-    """The check rows as a fixed-width text table."""
+def _both(result_a: Mapping[str, Any], result_b: Mapping[str, Any]) -> bool:
+    return True
+
+
+@dataclasses.dataclass(frozen=True)
+class ComparisonCheck:
+    """One claim about a pair of runs of the same system (``biosim compare A B``).
+
+    The fields mean what they mean in :class:`PaperCheck`; what differs is what is measured:
+    a number computed from *both* runs' ``metrics.json`` dicts (A first, B second).
+
+    Attributes:
+        name: short snake_case id (``rigid_vs_deformable_period_ratio``).
+        source: where the claim is (``[exo12] Fig. 5``), or ``(derived)`` / ``(choice)``.
+        description: what is compared, in words.
+        unit: unit of both values (``-`` for a ratio).
+        tolerance: allowed deviation, relative (fraction) or absolute per ``tolerance_kind``.
+        measure: ``measure(result_a, result_b) -> float`` on the two runs' ``metrics.json``
+            dicts (``status``, ``variant``, ``results``, ``paper_checks`` ...).
+        metric: instead of ``measure``, the key (dotted for nested ones) of a scalar in both
+            runs' ``results``: with ``ratio=True`` the check measures ``b / a``, otherwise the
+            difference ``b - a``.
+        ratio: see ``metric``; only meaningful with ``metric``.
+        paper_value: the expected number; or pass ``expected``.
+        kind: ``gate`` or ``report``.
+        tolerance_kind: ``rel`` or ``abs``.
+        comparison: ``within``, ``at_least`` or ``at_most`` (as in :class:`PaperCheck`).
+        applies: ``applies(result_a, result_b) -> bool`` (e.g. on their ``variant``); a check
+            that does not apply to a pair is left out of its table.
+        expected: optional ``expected(result_a, result_b) -> float``; overrides
+            ``paper_value``.
+    """
+
+    name: str
+    source: str
+    description: str
+    unit: str
+    tolerance: float
+    measure: Callable[[Mapping[str, Any], Mapping[str, Any]], float] | None = None
+    metric: str | None = None
+    ratio: bool = False
+    paper_value: float = math.nan
+    kind: Literal["gate", "report"] = "gate"
+    tolerance_kind: Literal["rel", "abs"] = "rel"
+    comparison: Literal["within", "at_least", "at_most"] = "within"
+    applies: Callable[[Mapping[str, Any], Mapping[str, Any]], bool] = _both
+    expected: Callable[[Mapping[str, Any], Mapping[str, Any]], float] | None = None
+
+    def __post_init__(self) -> None:
+        if (self.measure is None) == (self.metric is None):
+            raise ValueError(
+                f"ComparisonCheck {self.name!r}: give exactly one of measure or metric"
+            )
+        if self.ratio and self.metric is None:
+            raise ValueError(f"ComparisonCheck {self.name!r}: ratio=True needs metric")
+
+    def value(self, result_a: Mapping[str, Any], result_b: Mapping[str, Any]) -> float:
+        """The measured number (may raise: missing metric, division by zero ...)."""
+        if self.measure is not None:
+            return float(self.measure(result_a, result_b))
+        a, b = (_number(r, self.metric, k) for k, r in (("A", result_a), ("B", result_b)))
+        if not self.ratio:
+            return b - a
+        if a == 0.0:
+            raise ZeroDivisionError(f"metric {self.metric!r} of run A is 0")
+        return b / a
+
+    def evaluate(self, result_a: Mapping[str, Any], result_b: Mapping[str, Any]) -> dict[str, Any]:
+        """Measure and compare; never raises for a failed measurement (reports it).
+
+        The row has the keys of a :class:`PaperCheck` row plus ``evaluated`` (``True``).
+        """
+        try:
+            ref = (
+                float(self.expected(result_a, result_b))
+                if self.expected
+                else float(self.paper_value)
+            )
+            sim = self.value(result_a, result_b)
+        except Exception as exc:  # noqa: BLE001 - a broken measurement is reported, not fatal
+            return self._row(math.nan, math.nan, False, f"not measurable: {exc}")
+        return self._row(ref, sim, _passes(self, sim, ref), "")
+
+    def not_evaluated(self, why: str) -> dict[str, Any]:
+        """The row of a check that was not evaluated (``evaluated`` is ``False``)."""
+        return self._row(math.nan, math.nan, False, f"not evaluated: {why}", evaluated=False)
+
+    def _row(
+        self, ref: float, sim: float, passed: bool, note: str, evaluated: bool = True
+    ) -> dict[str, Any]:
+        return {**_check_row(self, ref, sim, passed, note), "evaluated": evaluated}
+
+
+def _number(result: Mapping[str, Any], metric: str, which: str) -> float:
+    """``result["results"][metric]`` as a float; ``null`` (non-finite in metrics.json) is NaN."""
+    value = _lookup(result.get("results"), metric)
+    if value is None:
+        return math.nan
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise TypeError(f"metric {metric!r} of run {which} is not a number: {value!r}")
+    return float(value)
+
+
+def evaluate_comparison_checks(
+    checks: Sequence[ComparisonCheck],
+    result_a: Mapping[str, Any],
+    result_b: Mapping[str, Any],
+) -> list[dict[str, Any]]:
+    """Evaluate the comparison checks that apply to the pair of ``metrics.json`` dicts.
+
+    When either run did not finish (``status`` other than ``ok``) every applicable check is
+    returned *not evaluated*: a comparison with a truncated run says nothing.
+    """
+    rows = []
+    failed = [k for k, r in (("A", result_a), ("B", result_b)) if r.get("status") != "ok"]
+    for c in checks:
+        try:
+            applies = bool(c.applies(result_a, result_b))
+        except Exception:  # noqa: BLE001 - undecidable (e.g. partial metrics): show the check
+            applies = True
+        if not applies:
+            continue
+        if failed:
+            rows.append(c.not_evaluated(f"run {' and '.join(failed)} diverged"))
+        else:
+            rows.append(c.evaluate(result_a, result_b))
+    return rows
+
+
+def format_table(
+    rows: Sequence[dict[str, Any]], empty: str = "paper checks: none apply to this configuration"
+) -> str:
+    """The check rows as a fixed-width text table (``empty`` when there are none)."""
     if not rows:
-        return "paper checks: none apply to this configuration"
+        return empty
     head = ("check", "source", "kind", "paper", "simulated", "unit", "tol", "result")
     body = []
     for r in rows:
@@ -145,6 +307,8 @@ def format_table(rows: Sequence[dict[str, Any]]) -> str:
         )
         sym = {"within": "±", "at_least": "≥-", "at_most": "≤+"}[r["comparison"]]
         verdict = "pass" if r["passed"] else ("FAIL" if r["kind"] == "gate" else "off")
+        if r.get("evaluated") is False:
+            verdict = "n/a"
         body.append(
             (
                 r["name"],

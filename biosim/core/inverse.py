@@ -42,14 +42,15 @@ import numpy as np
 class PrescribedMotion(Protocol):
     """A controller kind that imposes the motion instead of computing controls.
 
-    :func:`biosim.core.loop.simulate` recognises it and runs :func:`prescribe` instead of
-    stepping the physics.
+    :func:`biosim.core.loop.simulate` recognises it (by its ``prescribed_state`` method, a
+    name no forward controller uses) and runs :func:`prescribe` instead of stepping the
+    physics.
     """
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         """Called once after the initial state is set and ``mj_forward`` has run."""
 
-    def reference(
+    def prescribed_state(
         self, model: mujoco.MjModel, t: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(qpos (nq,), qvel (nv,), qacc (nv,))`` of the imposed motion at time ``t`` (s)."""
@@ -103,7 +104,7 @@ class JointTrajectoryMotion:
         self._qvel = np.zeros(model.nv)
         self._qacc = np.zeros(model.nv)
 
-    def reference(
+    def prescribed_state(
         self, model: mujoco.MjModel, t: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(qpos, qvel, qacc)`` at time ``t`` (s)."""
@@ -136,19 +137,36 @@ def set_motion(
 def actuator_solution(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
     """Actuator forces that best supply ``data.qfrc_inverse``, and what is left over.
 
-    Solves ``actuator_moment^T u = qfrc_inverse - qfrc_applied`` in the least-squares sense
+    Solves ``actuator_moment^T u = qfrc_inverse - qfrc_applied - J^T xfrc_applied`` (MuJoCo's
+    definition of ``qfrc_inverse``) in the least-squares sense
     (minimum-norm u where actuators are redundant).
 
     Returns:
         ``(u (nu,), residual (nv,))``; ``residual`` is the generalized force no actuator
         can produce (zero where every moving DOF is actuated).
     """
-    need = data.qfrc_inverse - data.qfrc_applied
+    need = data.qfrc_inverse - data.qfrc_applied - _xfrc_generalized(model, data)
     if model.nu == 0:
         return np.zeros(0), need.copy()
     moment = _moment_matrix(model, data)  # (nu, nv)
     u, *_ = np.linalg.lstsq(moment.T, need, rcond=None)
     return u, need - moment.T @ u
+
+
+def _xfrc_generalized(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """J^T xfrc_applied: the Cartesian forces applied at body COMs, as generalized forces."""
+    out = np.zeros(model.nv)
+    for b in np.flatnonzero(np.any(data.xfrc_applied != 0, axis=1)):
+        mujoco.mj_applyFT(
+            model,
+            data,
+            data.xfrc_applied[b, :3],
+            data.xfrc_applied[b, 3:],
+            data.xipos[b],
+            int(b),
+            out,
+        )
+    return out
 
 
 def _moment_matrix(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -198,8 +216,8 @@ def finite_difference_motion(
         ``(dq/dt (nv,), dqvel/dt (nv,))``, using ``mj_differentiatePos`` for qpos so free and
         ball joints are handled on their manifold.
     """
-    qa, va, _ = reference.reference(model, t - h)
-    qb, vb, _ = reference.reference(model, t + h)
+    qa, va, _ = reference.prescribed_state(model, t - h)
+    qb, vb, _ = reference.prescribed_state(model, t + h)
     dq = np.zeros(model.nv)
     mujoco.mj_differentiatePos(model, dq, 2 * h, qa, qb)
     return dq, (vb - va) / (2 * h)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 import sys
 import time as _time
 
@@ -40,9 +41,20 @@ def route_mujoco_warnings_to_stderr() -> None:
     """Print MuJoCo's warnings on stderr instead of appending them to ./MUJOCO_LOG.TXT.
 
     The loop's guard turns every warning into a divergence diagnostic of its own; this only
-    keeps MuJoCo from writing log files into whatever folder the user ran from.
+    keeps MuJoCo from writing log files into whatever folder the user ran from. Each warning
+    is printed once per call of this function (a diverging run raises the same warning at
+    every remaining substep, differing only in the time and index it reports).
     """
-    mujoco.set_mju_user_warning(lambda msg: print(f"mujoco: warning: {msg}", file=sys.stderr))
+    seen: set[str] = set()
+
+    def warn(msg: str) -> None:
+        key = re.sub(r"[-+]?\d[\d.]*(?:[eE][-+]?\d+)?", "#", msg)
+        if key in seen:
+            return
+        seen.add(key)
+        print(f"mujoco: warning: {' '.join(msg.split())}", file=sys.stderr)
+
+    mujoco.set_mju_user_warning(warn)
 
 
 def describe_warnings(model: mujoco.MjModel, data: mujoco.MjData) -> str:
@@ -174,7 +186,7 @@ def prescribe(
     try:
         for i in range(n + 1):  # noqa: B007 - i is read after the loop
             t = t0 + i * sim.ctrl_dt_s
-            qpos, qvel, qacc = motion.reference(model, t)
+            qpos, qvel, qacc = motion.prescribed_state(model, t)
             if not (
                 np.all(np.isfinite(qpos))
                 and np.all(np.isfinite(qvel))

@@ -10,13 +10,16 @@ into place, so an interrupted run never looks complete.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import errno
 import io
 import json
 import os
+import secrets
 import shutil
 import zipfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -61,6 +64,13 @@ class Recorder:
         self.qacc = np.zeros((n_samples, model.nv)) if record_qacc else None
         self.telemetry: dict[str, np.ndarray] = {}
         self._last_telemetry: Mapping[str, Any] | None = None
+
+    @staticmethod
+    def nbytes(model: mujoco.MjModel, n_samples: int, record_qacc: bool = False) -> int:
+        """Bytes of the buffers ``Recorder(model, n_samples, record_qacc)`` allocates
+        (telemetry excluded: its size is known only once the controller reports)."""
+        width = mujoco.mj_stateSize(model, STATE_SPEC) + (model.nv if record_qacc else 0)
+        return 8 * int(n_samples) * int(width)
 
     def sample(
         self,
@@ -293,6 +303,78 @@ def write_json(path: Path, obj: Any) -> None:
     path.write_text(json.dumps(to_json(obj), indent=2, sort_keys=False) + "\n")
 
 
+def reserve_run_dir(path: Path, unique: bool = False) -> tuple[Path, list[Path]]:
+    """Claim the run directory ``path`` by creating it, empty, with ``os.mkdir``.
+
+    ``os.mkdir`` either creates the folder or fails, atomically, so two runs can never claim
+    the same one. The claim is filled in by :class:`RunDirectory` in one rename at the end.
+
+    Args:
+        path: the run directory wanted.
+        unique: when ``path`` is taken, claim ``<path>-2``, ``<path>-3`` ... instead of
+            failing (default-named runs started in the same second).
+
+    Returns:
+        The claimed folder and the parent folders created for it (deepest last), which
+        :func:`release_run_dir` removes again.
+
+    Raises:
+        FileExistsError: ``path`` exists (``unique=False``).
+        OSError: a parent is a file, or cannot be created or written.
+    """
+    path = Path(path)
+    created = _make_parents(path.parent)
+    try:
+        k = 1
+        while True:
+            candidate = path if k == 1 else path.with_name(f"{path.name}-{k}")
+            try:
+                os.mkdir(candidate)
+                return candidate, created
+            except FileExistsError:
+                if not unique or k >= 10_000:
+                    raise
+                k += 1
+    except BaseException:
+        _remove_empty(reversed(created))
+        raise
+
+
+def release_run_dir(path: Path, created_parents: Sequence[Path] = ()) -> None:
+    """Give back an unused claim: remove ``path`` if still empty, then the parents made for it."""
+    _remove_empty([Path(path), *reversed(created_parents)])
+
+
+def _make_parents(folder: Path) -> list[Path]:
+    missing = []
+    p = folder
+    while not os.path.lexists(p) and p != p.parent:
+        missing.append(p)
+        p = p.parent
+    if os.path.lexists(p) and not p.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, f"'{p}' is a file, not a folder", str(p))
+    created = []
+    try:
+        for d in reversed(missing):
+            try:
+                os.mkdir(d)
+            except FileExistsError:  # another run made it meanwhile
+                if not d.is_dir():
+                    raise
+                continue
+            created.append(d)
+    except BaseException:
+        _remove_empty(reversed(created))
+        raise
+    return created
+
+
+def _remove_empty(folders: Iterable[Path]) -> None:
+    for d in folders:
+        with contextlib.suppress(OSError):  # not empty (someone else's now) or already gone
+            os.rmdir(d)
+
+
 class RunDirectory:
     """A run directory that appears at its final path only once complete.
 
@@ -300,23 +382,39 @@ class RunDirectory:
 
         with RunDirectory(final) as tmp:
             (tmp / "metrics.json").write_text(...)
-        # renamed to `final` on success; deleted on any exception
+        # renamed to `final` on success; deleted on any exception (KeyboardInterrupt too)
+
+    The files are written into a hidden sibling folder whose name is unique to the run
+    (``.<name>.partial-<pid>-<random>``). ``final`` may be an empty folder claimed with
+    :func:`reserve_run_dir` (``reserved=True``): the rename replaces it, and on an exception
+    it is removed again. Should ``final`` be taken after all (a non-empty folder), the run
+    is renamed to ``<final>-2`` ... rather than lost; :attr:`final` then says where it went.
     """
 
-    def __init__(self, final: Path) -> None:
+    def __init__(self, final: Path, reserved: bool = False) -> None:
         self.final = Path(final)
-        self.tmp = self.final.parent / f".{self.final.name}.partial-{os.getpid()}"
+        self.reserved = reserved
+        token = secrets.token_hex(4)
+        self.tmp = self.final.parent / f".{self.final.name}.partial-{os.getpid()}-{token}"
 
     def __enter__(self) -> Path:
         self.final.parent.mkdir(parents=True, exist_ok=True)
-        if self.tmp.exists():
-            shutil.rmtree(self.tmp)
-        self.tmp.mkdir()
+        self.tmp.mkdir()  # unique name: never someone else's folder
         return self.tmp
 
     def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
         if exc_type is not None:
             shutil.rmtree(self.tmp, ignore_errors=True)
+            if self.reserved:
+                release_run_dir(self.final)
             return
-        # os.replace onto a missing path is atomic on POSIX; the runner refuses existing ones.
-        os.replace(self.tmp, self.final)
+        # rename() onto a missing path or an empty folder (our claim) is atomic on POSIX;
+        # onto a non-empty folder it fails, and nothing is overwritten.
+        try:
+            os.replace(self.tmp, self.final)
+        except OSError:
+            if self.reserved and os.path.isdir(self.final) and not os.listdir(self.final):
+                raise
+            claimed, _ = reserve_run_dir(self.final, unique=True)
+            os.replace(self.tmp, claimed)
+            self.final = claimed

@@ -32,10 +32,15 @@ def frame_indices(time: np.ndarray, fps: int, playback_speed: float = 1.0) -> np
 def make_camera(model: mujoco.MjModel, cam: CameraConfig) -> mujoco.MjvCamera | int:
     """An ``MjvCamera`` for ``track``/``fixed`` modes, or a model camera id for ``named``."""
     if cam.mode == "named":
-        cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, cam.name)
+        cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, cam.name) if cam.name else -1
         if cid < 0:
-            names = [model.camera(i).name for i in range(model.ncam)]
-            raise ConfigError("output.camera.name", cam.name, "one of " + ", ".join(names))
+            names = [model.camera(i).name or f"#{i}" for i in range(model.ncam)]
+            expected = (
+                "the name of one of the model's cameras: " + _name_list(names)
+                if names
+                else "a named camera, but this model has none (use mode track or fixed)"
+            )
+            raise ConfigError("output.camera.name", cam.name, expected)
         return cid
     c = mujoco.MjvCamera()
     c.distance = cam.distance
@@ -44,13 +49,23 @@ def make_camera(model: mujoco.MjModel, cam: CameraConfig) -> mujoco.MjvCamera | 
     if cam.mode == "track":
         bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, cam.body) if cam.body else 1
         if bid < 0:
-            raise ConfigError("output.camera.body", cam.body, "the name of a body of the model")
+            bodies = [model.body(i).name or f"#{i}" for i in range(1, model.nbody)]
+            raise ConfigError(
+                "output.camera.body",
+                cam.body,
+                "the name of a body of the model: " + _name_list(bodies),
+            )
         c.type = mujoco.mjtCamera.mjCAMERA_TRACKING
         c.trackbodyid = bid
     else:
         c.type = mujoco.mjtCamera.mjCAMERA_FREE
         c.lookat[:] = cam.lookat
     return c
+
+
+def _name_list(names: list[str], limit: int = 20) -> str:
+    shown = ", ".join(names[:limit])
+    return shown + (f" ... ({len(names)} in all)" if len(names) > limit else "")
 
 
 def render_frames(
@@ -79,7 +94,11 @@ def render_frames(
 
 
 def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:
-    """Write frames with mediapy using imageio-ffmpeg's bundled binary. Returns frame count."""
+    """Write frames with mediapy using imageio-ffmpeg's bundled binary. Returns frame count.
+
+    H.264 in yuv420p, the pixel format every player decodes (frame sizes must be even;
+    :class:`~biosim.core.schema.OutputConfig` enforces it).
+    """
     import imageio_ffmpeg
     import mediapy
 
@@ -88,7 +107,9 @@ def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:
     if first is None:
         return 0
     h, w = first.shape[:2]
-    with mediapy.VideoWriter(path, shape=(h, w), fps=fps, codec="h264", crf=23) as writer:
+    with mediapy.VideoWriter(
+        path, shape=(h, w), fps=fps, codec="h264", crf=23, encoded_format="yuv420p"
+    ) as writer:
         writer.add_image(first)
         n = 1
         for frame in frames:

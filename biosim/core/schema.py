@@ -17,6 +17,7 @@ import functools
 import hashlib
 import math
 import re
+import typing
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal, TypeVar
 
@@ -46,8 +47,98 @@ params_dataclass = functools.partial(
 )
 
 
+#: Largest config file read, in bytes, and largest ``--set`` item, in characters.
+MAX_CONFIG_BYTES = 1 << 20
+MAX_OVERRIDE_CHARS = 4096
+#: Deepest nesting of mappings and lists in config text (configs use 3 levels).
+MAX_YAML_DEPTH = 32
+
+
+def bounded(lo: float, hi: float) -> Any:
+    """A strict finite float field in ``[lo, hi]`` (a parameter's physically meaningful range)."""
+    return Annotated[float, Strict(), Field(ge=lo, le=hi, allow_inf_nan=False)]
+
+
+def bounded_int(lo: int, hi: int) -> Any:
+    """A strict integer field in ``[lo, hi]``."""
+    return Annotated[int, Strict(), Field(ge=lo, le=hi)]
+
+
+class YAMLInputError(yaml.MarkedYAMLError):
+    """Config text the project's loader refuses although it is valid YAML.
+
+    Aliases and anchors (``&a``/``*a``: a 1 KB file of nested aliases expands to gigabytes),
+    merge keys, duplicate keys, nesting deeper than :data:`MAX_YAML_DEPTH`, numbers Python
+    cannot convert.
+
+    Attributes:
+        key: dotted key path inside the document where known (a duplicate key), else ``""``.
+    """
+
+    def __init__(self, problem: str, mark: Any = None, key: str = "") -> None:
+        super().__init__(problem=problem, problem_mark=mark)
+        self.key = key
+
+
 class _Loader(yaml.SafeLoader):
-    """SafeLoader that reads ``1e-4`` as a float (YAML 1.1 insists on ``1.0e-4``)."""
+    """SafeLoader that reads ``1e-4`` as a float (YAML 1.1 insists on ``1.0e-4``) and refuses
+    aliases, anchors, merge keys, duplicate keys and deep nesting (:class:`YAMLInputError`)."""
+
+    _depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            raise YAMLInputError(
+                f"YAML without aliases: *{event.anchor} (anchors and aliases are refused)",
+                event.start_mark,
+            )
+        if getattr(event, "anchor", None) is not None:
+            raise YAMLInputError(
+                f"YAML without anchors: &{event.anchor} (anchors and aliases are refused)",
+                event.start_mark,
+            )
+        if self._depth >= MAX_YAML_DEPTH:
+            raise YAMLInputError(
+                f"YAML nested at most {MAX_YAML_DEPTH} levels deep",
+                getattr(event, "start_mark", None),
+            )
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_document(self, node: Any) -> Any:
+        self._check_keys(node, ())
+        return super().construct_document(node)
+
+    def _check_keys(self, node: Any, path: tuple[str, ...]) -> None:
+        """Refuse merge keys and a key given twice in one mapping, naming its dotted path."""
+        if isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                self._check_keys(item, (*path, str(i)))
+        if not isinstance(node, yaml.MappingNode):
+            return
+        seen: set[Any] = set()
+        for key_node, value_node in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise YAMLInputError("YAML without merge keys (<<)", key_node.start_mark)
+            sub = path
+            if isinstance(key_node, yaml.ScalarNode):
+                key = self.construct_object(key_node)
+                sub = (*path, str(key))
+                try:
+                    dup = key in seen
+                    seen.add(key)
+                except TypeError:  # unhashable: the constructor reports it
+                    dup = False
+                if dup:
+                    dotted = ".".join(sub)
+                    raise YAMLInputError(
+                        f"each key once: '{dotted}' is repeated", key_node.start_mark, dotted
+                    )
+            self._check_keys(value_node, sub)
 
 
 _Loader.add_implicit_resolver(
@@ -65,8 +156,29 @@ _Loader.add_implicit_resolver(
 
 
 def parse_yaml(text: str) -> Any:
-    """Parse YAML text with the project's safe loader."""
-    return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader derives from SafeLoader
+    """Parse YAML text with the project's safe loader.
+
+    Raises:
+        yaml.YAMLError: invalid YAML, or a :class:`YAMLInputError` for text longer than
+            :data:`MAX_CONFIG_BYTES` characters, aliases, anchors, merge or duplicate keys,
+            deep nesting, or numbers Python refuses (an integer of more than 4300 digits).
+    """
+    if len(text) > MAX_CONFIG_BYTES:
+        raise YAMLInputError(f"YAML text of at most {MAX_CONFIG_BYTES} characters")
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader derives from SafeLoader
+    except (ValueError, OverflowError, RecursionError) as exc:
+        raise YAMLInputError(
+            "numbers Python can read: " + " ".join(str(exc).split())[:100]
+        ) from None
+
+
+#: Ranges of the sim section (s) and the most physics steps one run may take.
+TIMESTEP_RANGE_S = (1e-6, 0.1)
+CTRL_DT_RANGE_S = (1e-6, 1.0)
+MAX_DURATION_S = 1e5
+MAX_PHYSICS_STEPS = 500_000_000
+_Duration = Annotated[float, Strict(), Field(gt=0, le=MAX_DURATION_S, allow_inf_nan=False)]
 
 
 @params_dataclass
@@ -74,16 +186,18 @@ class SimConfig:
     """Physics and control rates.
 
     Attributes:
-        duration_s: simulated time.
-        timestep_s: physics step (MuJoCo ``opt.timestep``).
-        ctrl_dt_s: controller period; a whole multiple of ``timestep_s``. The state is
-            recorded once per controller period.
+        duration_s: simulated time, at most :data:`MAX_DURATION_S`.
+        timestep_s: physics step (MuJoCo ``opt.timestep``), in :data:`TIMESTEP_RANGE_S`.
+        ctrl_dt_s: controller period; a whole multiple of ``timestep_s``, in
+            :data:`CTRL_DT_RANGE_S`. The state is recorded once per controller period.
         integrator: MuJoCo integrator.
+
+    A run takes at most :data:`MAX_PHYSICS_STEPS` physics steps (duration / timestep).
     """
 
-    duration_s: PositiveFloat = 5.0
-    timestep_s: PositiveFloat = 1e-3
-    ctrl_dt_s: PositiveFloat = 1e-3
+    duration_s: _Duration = 5.0
+    timestep_s: bounded(*TIMESTEP_RANGE_S) = 1e-3
+    ctrl_dt_s: bounded(*CTRL_DT_RANGE_S) = 1e-3
     integrator: Literal["Euler", "RK4", "implicit", "implicitfast"] = "implicitfast"
 
     def __post_init__(self) -> None:
@@ -97,6 +211,12 @@ class SimConfig:
             raise ValueError(
                 f"sim.duration_s={self.duration_s!r} must be at least "
                 f"sim.ctrl_dt_s={self.ctrl_dt_s!r}"
+            )
+        steps = self.n_control_steps * self.n_substeps
+        if steps > MAX_PHYSICS_STEPS:
+            raise ValueError(
+                f"sim.duration_s={self.duration_s!r} at most {MAX_PHYSICS_STEPS:.3g} physics "
+                f"steps per run (duration_s / timestep_s = {steps:.3g})"
             )
 
     @property
@@ -127,6 +247,10 @@ class CameraConfig:
     lookat: Vec3 = (0.0, 0.0, 0.0)
 
 
+#: Smallest video width and height (pixels).
+MIN_VIDEO_PX = 64
+
+
 @params_dataclass
 class OutputConfig:
     """What a run writes besides its data.
@@ -134,7 +258,7 @@ class OutputConfig:
     Attributes:
         dir: parent folder of run directories (used when ``--out`` is not given).
         video: render ``video.mp4`` after the run.
-        width, height: video size in pixels.
+        width, height: video size in pixels: even, at least :data:`MIN_VIDEO_PX`.
         fps: video frame rate; frames are sampled from the recording by time.
         camera: camera override; ``None`` uses the system's default.
         plots: write the system's PNG plots.
@@ -144,13 +268,20 @@ class OutputConfig:
 
     dir: Str = "runs"
     video: Bool = True
-    width: Annotated[int, Strict(), Field(ge=16, le=4096)] = 640
-    height: Annotated[int, Strict(), Field(ge=16, le=4096)] = 480
+    width: Annotated[int, Strict(), Field(ge=MIN_VIDEO_PX, le=4096)] = 640
+    height: Annotated[int, Strict(), Field(ge=MIN_VIDEO_PX, le=4096)] = 480
     fps: Annotated[int, Strict(), Field(ge=1, le=240)] = 30
     camera: CameraConfig | None = None
     plots: Bool = True
     playback_speed: Annotated[float, Strict(), Field(gt=0, le=100)] = 1.0
     shadows: Bool = True
+
+    def __post_init__(self) -> None:
+        # yuv420p (the pixel format every player decodes) subsamples 2x2: even sizes only.
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if value % 2:
+                raise ValueError(f"output.{name}={value!r} an even number of pixels (yuv420p)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -254,9 +385,19 @@ def _to_config_error(
 
 
 def _field_type(cls: type, name: str) -> type | None:
+    """The dataclass type of field ``name`` of ``cls`` (through ``X | None`` and
+    ``Annotated``), or ``None``. Annotations are strings here (``from __future__ import
+    annotations``), so they are resolved with :func:`typing.get_type_hints`."""
     if not dataclasses.is_dataclass(cls):
         return None
-    for f in dataclasses.fields(cls):
-        if f.name == name and isinstance(f.type, type):
-            return f.type
+    try:
+        hint = typing.get_type_hints(cls).get(name)
+    except Exception:  # noqa: BLE001 - an unresolvable annotation: no owner to name
+        return None
+    candidates = [hint]
+    while candidates:
+        t = candidates.pop()
+        if isinstance(t, type) and dataclasses.is_dataclass(t):
+            return t
+        candidates.extend(a for a in typing.get_args(t) if a is not type(None))
     return None

@@ -146,7 +146,7 @@ class _Sinusoid:
     def reset(self, model, data, rng) -> None:
         pass
 
-    def reference(self, model, t):
+    def prescribed_state(self, model, t):
         s, c = math.sin(self.w * t), math.cos(self.w * t)
         q = self.amp * np.array([s, -s])
         return q, self.amp * self.w * np.array([c, -c]), -self.amp * self.w**2 * np.array([s, -s])
@@ -180,15 +180,15 @@ def test_prescribed_run_mode_records_qacc_and_rederives() -> None:
 def test_reference_derivatives_are_consistent() -> None:
     model = mujoco.MjModel.from_xml_string(CHAIN)
     dq, dv = inverse.finite_difference_motion(_Sinusoid(), model, 0.3)
-    _, v, a = _Sinusoid().reference(model, 0.3)
+    _, v, a = _Sinusoid().prescribed_state(model, 0.3)
     np.testing.assert_allclose(dq, v, rtol=1e-7)
     np.testing.assert_allclose(dv, a, rtol=1e-7)
 
 
 def test_non_finite_reference_is_a_divergence() -> None:
     class Bad(_Sinusoid):
-        def reference(self, model, t):
-            q, v, a = super().reference(model, t)
+        def prescribed_state(self, model, t):
+            q, v, a = super().prescribed_state(model, t)
             return (q * np.nan, v, a) if t > 0.25 else (q, v, a)
 
     model = mujoco.MjModel.from_xml_string(CHAIN)
@@ -230,3 +230,26 @@ def test_gait_table_playback_through_inverse_dynamics() -> None:
         np.testing.assert_allclose(fwd.qacc, arrays["qacc"][i], atol=1e-8)
     with pytest.raises(ValueError, match="no joint named 'ankle'"):
         inverse.JointTrajectoryMotion(model, ["ankle"], traj.evaluate)
+
+
+def test_actuator_solution_counts_applied_cartesian_forces() -> None:
+    """A 5 N push at the COM of a hanging segment (0.3 m below the hinge) needs 1.5 N m."""
+    xml = """
+    <mujoco><option gravity="0 0 -9.81"/><worldbody>
+      <body name="b" pos="0 0 1"><joint name="j" type="hinge" axis="0 1 0"/>
+        <inertial pos="0 0 -0.3" mass="2" diaginertia="0.01 0.01 0.01"/></body>
+    </worldbody><actuator><motor name="m" joint="j"/></actuator></mujoco>"""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    data.xfrc_applied[model.body("b").id, 0] = 5.0
+    inverse.set_motion(model, data, np.zeros(1), np.zeros(1), np.zeros(1))
+    u, residual = inverse.actuator_solution(model, data)
+    # Push +x at 0.3 m below the axis: moment about +y is r x F = (0,0,-0.3) x (5,0,0) = -1.5
+    # about +y, so about the hinge axis +y the motor must supply +1.5 N m.
+    np.testing.assert_allclose(u, [1.5], atol=1e-9)
+    np.testing.assert_allclose(residual, 0.0, atol=1e-9)
+    fwd = mujoco.MjData(model)
+    fwd.xfrc_applied[:] = data.xfrc_applied
+    fwd.ctrl[:] = u
+    mujoco.mj_forward(model, fwd)
+    np.testing.assert_allclose(fwd.qacc, 0.0, atol=1e-9)

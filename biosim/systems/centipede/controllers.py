@@ -32,19 +32,16 @@ import mujoco
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from biosim.core.schema import (
-    Bool,
-    FiniteFloat,
-    NonNegativeFloat,
-    PositiveFloat,
-    PositiveInt,
-    Str,
-    params_dataclass,
-)
+from biosim.core.schema import Bool, Str, bounded, bounded_int, params_dataclass
 from biosim.systems.centipede import kinematics, muscles, names, statics
 from biosim.systems.centipede.params import CentipedeParams
 
 # --- controller settings (the ``controller:`` section of a config) ----------------------
+
+# Physically meaningful ranges (mm, g, s).
+FdStep = bounded(1e-6, 10.0)  # s
+Shortening = bounded(0.0, 100.0)  # mm
+Tension = bounded(0.0, 1e12)  # g mm/s^2
 
 
 @params_dataclass
@@ -64,9 +61,9 @@ class ForceLawConfig:
         model_feedforward: add f_model.
     """
 
-    kp_per_s2: NonNegativeFloat = 3000.0
-    kd_per_s: NonNegativeFloat = 60.0
-    muscle_mass_g: NonNegativeFloat = 2.0
+    kp_per_s2: bounded(0.0, 1e12) = 3000.0
+    kd_per_s: bounded(0.0, 1e12) = 60.0
+    muscle_mass_g: bounded(0.0, 1e4) = 2.0
     model_feedforward: Bool = True
 
 
@@ -86,13 +83,23 @@ class GaitConfig:
         force: the section 5.2 force law.
     """
 
-    cycle_s: PositiveFloat = 8.0
+    cycle_s: bounded(1e-3, 1e5) = 8.0
     points_file: Str = "gait_loop_points.csv"
-    ik_tolerance: PositiveFloat = 1e-6
-    ik_max_iterations: PositiveInt = 50
-    ik_damping_mm: NonNegativeFloat = 1e-3
-    fd_step_s: PositiveFloat = 0.01
+    ik_tolerance: bounded(1e-15, 1.0) = 1e-6
+    ik_max_iterations: bounded_int(1, 10_000) = 50
+    ik_damping_mm: bounded(0.0, 1e3) = 1e-3
+    fd_step_s: FdStep = 0.01
     force: ForceLawConfig = ForceLawConfig()
+
+    def __post_init__(self) -> None:
+        # A file name in data/, not a path: the loop points are package data.
+        name = self.points_file
+        if "/" in name or "\\" in name or not (DATA / name).is_file():
+            known = sorted(p.name for p in DATA.glob("*.csv"))
+            raise ValueError(
+                f"controller.points_file={name!r} the name of a CSV file in the package's "
+                f"data folder: {', '.join(known)}"
+            )
 
 
 @params_dataclass
@@ -107,11 +114,11 @@ class InputLengthsConfig:
         force: the section 5.2 force law.
     """
 
-    shortening_a_mm: NonNegativeFloat = 0.06
-    shortening_b_mm: NonNegativeFloat = 0.01
-    phase_b_rad: FiniteFloat = 1.5707963267948966
-    frequency_hz: PositiveFloat = 0.5
-    fd_step_s: PositiveFloat = 0.01
+    shortening_a_mm: Shortening = 0.06
+    shortening_b_mm: Shortening = 0.01
+    phase_b_rad: bounded(-100.0, 100.0) = 1.5707963267948966
+    frequency_hz: bounded(1e-6, 1e3) = 0.5
+    fd_step_s: FdStep = 0.01
     force: ForceLawConfig = ForceLawConfig()
 
 
@@ -124,9 +131,9 @@ class InputStepConfig:
         tension_a, tension_b: tensions after the step (g mm/s^2).
     """
 
-    step_time_s: NonNegativeFloat = 0.1
-    tension_a: NonNegativeFloat = 30.0
-    tension_b: NonNegativeFloat = 0.0
+    step_time_s: bounded(0.0, 1e5) = 0.1
+    tension_a: Tension = 30.0
+    tension_b: Tension = 0.0
 
 
 DATA = Path(__file__).parent / "data"

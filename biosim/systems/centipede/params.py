@@ -8,16 +8,20 @@ The appendix muscle tables are data files, loaded by :mod:`biosim.systems.centip
 
 from __future__ import annotations
 
-from biosim.core.schema import (
-    Bool,
-    FiniteFloat,
-    NonNegativeFloat,
-    PositiveFloat,
-    params_dataclass,
-)
+from biosim.core.schema import Bool, bounded, params_dataclass
 
 SEGMENT_KEYS = ("coxa", "prefemur", "femur", "tibia", "tarsus")
 LETTERS = ("a", "b", "c", "d", "e", "f", "g", "h")
+
+# Physically meaningful ranges in the limb's units (mm, g, s): absurd values are rejected
+# before anything is built. 1 g/s^2 = 1e-3 N/m; 1 g mm/s^2 = 1e-6 N.
+Length = bounded(1e-3, 1e3)  # mm: 1 um .. 1 m
+Mass = bounded(1e-6, 1e4)  # g: 1 ug .. 10 kg
+Stiffness = bounded(1e-3, 1e12)  # g/s^2: 1e-6 .. 1e9 N/m
+Damping = bounded(1e-6, 1e9)  # g/s
+Offset = bounded(-100.0, 100.0)  # mm
+Angle = bounded(-100.0, 100.0)  # rad
+Rate = bounded(-1e4, 1e4)  # rad/s
 
 
 @params_dataclass
@@ -48,35 +52,35 @@ class CentipedeParams:
         segment_radius_mm: drawn radius of the links (display only).
     """
 
-    l1_mm: PositiveFloat = 1.1418
-    l2_mm: PositiveFloat = 1.1115
-    l3_mm: PositiveFloat = 0.8658
-    l4_mm: PositiveFloat = 1.4119
-    m0_g: PositiveFloat = 2.0
-    m1_g: PositiveFloat = 2.0
-    m2_g: PositiveFloat = 2.5
-    m3_g: PositiveFloat = 1.7
-    m4_g: PositiveFloat = 1.0
-    k_a: PositiveFloat = 20.0
-    k_b: PositiveFloat = 10.0
-    k_c: PositiveFloat = 11.0
-    k_d: PositiveFloat = 10.0
-    k_e: PositiveFloat = 5.0
-    k_f: PositiveFloat = 9.0
-    k_g: PositiveFloat = 9.0
-    k_h: PositiveFloat = 9.0
-    c_coxa: PositiveFloat = 26.698
-    c_prefemur: PositiveFloat = 26.698
-    c_femur: PositiveFloat = 29.85
-    c_tibia: PositiveFloat = 24.615
-    c_tarsus: PositiveFloat = 18.879
-    amplitude_w_mm: PositiveFloat = 2.0
-    gravity_mm_per_s2: NonNegativeFloat = 0.0
-    attachment_offset_mm: PositiveFloat = 1.0
-    input_insertion_mm: tuple[FiniteFloat, FiniteFloat, FiniteFloat] = (0.6, 0.3, 0.2)
-    max_tension: PositiveFloat = 600.0
+    l1_mm: Length = 1.1418
+    l2_mm: Length = 1.1115
+    l3_mm: Length = 0.8658
+    l4_mm: Length = 1.4119
+    m0_g: Mass = 2.0
+    m1_g: Mass = 2.0
+    m2_g: Mass = 2.5
+    m3_g: Mass = 1.7
+    m4_g: Mass = 1.0
+    k_a: Stiffness = 20.0
+    k_b: Stiffness = 10.0
+    k_c: Stiffness = 11.0
+    k_d: Stiffness = 10.0
+    k_e: Stiffness = 5.0
+    k_f: Stiffness = 9.0
+    k_g: Stiffness = 9.0
+    k_h: Stiffness = 9.0
+    c_coxa: Damping = 26.698
+    c_prefemur: Damping = 26.698
+    c_femur: Damping = 29.85
+    c_tibia: Damping = 24.615
+    c_tarsus: Damping = 18.879
+    amplitude_w_mm: Length = 2.0
+    gravity_mm_per_s2: bounded(0.0, 1e6) = 0.0
+    attachment_offset_mm: bounded(1e-3, 100.0) = 1.0
+    input_insertion_mm: tuple[Offset, Offset, Offset] = (0.6, 0.3, 0.2)
+    max_tension: bounded(1e-6, 1e12) = 600.0
     inputs_push: Bool = False
-    segment_radius_mm: PositiveFloat = 0.06
+    segment_radius_mm: bounded(1e-4, 10.0) = 0.06
 
     @property
     def links_mm(self) -> tuple[float, float, float, float]:
@@ -125,19 +129,19 @@ class CentipedeInitialState:
         element_rate_from_lambda: l'(0) = lambda_i l(0), the paper's l(t) = W e^(lambda t).
     """
 
-    phi_rad: tuple[FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat] = (
+    phi_rad: tuple[Angle, Angle, Angle, Angle, Angle] = (
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
     )
-    phi_rate_rad_per_s: tuple[FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat] = (
+    phi_rate_rad_per_s: tuple[Rate, Rate, Rate, Rate, Rate] = (
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
     )
-    element_elongation_mm: FiniteFloat = 2.0
+    element_elongation_mm: bounded(-100.0, 100.0) = 2.0
     element_rate_from_lambda: Bool = True

@@ -137,6 +137,8 @@ def step_overshoot(run: RunData, joints: bool = False) -> float:
     t0 = run.config.controller.step_time_s
     series = _phi(run) if joints else run.signal("tip_mm")
     after = run.time >= t0
+    if after.sum() < 2:
+        raise ValueError(_before_step(run))
     start, final = series[after][0], series[-1]
     worst = 0.0
     for k in range(series.shape[1]):
@@ -148,10 +150,18 @@ def step_overshoot(run: RunData, joints: bool = False) -> float:
     return worst
 
 
+def _before_step(run: RunData) -> str:
+    t_end = float(run.time[-1]) if len(run.time) else 0.0
+    t0 = run.config.controller.step_time_s
+    return f"the run ends at t = {t_end:.4g} s, before the step at t = {t0:.4g} s"
+
+
 def input_length_error(run: RunData) -> float:
     """RMS of l - l_ref of both inputs after the first half period / largest shortening."""
     c = run.config.controller
     after = run.time >= 0.5 / c.frequency_hz
+    if not after.any():
+        raise ValueError(f"the run ends before the first half period, {0.5 / c.frequency_hz:.4g} s")
     err = run.signal("input_length_mm")[after] - run.signal("input_length_ref_mm")[after]
     return float(np.sqrt(np.mean(err**2)) / max(c.shortening_a_mm, c.shortening_b_mm, 1e-12))
 
@@ -188,10 +198,21 @@ def metrics(run: RunData) -> dict[str, Any]:
             }
         )
     if run.config.controller_name == "input_step":
-        out["step_overshoot_fraction_tip"] = step_overshoot(run)
-        out["step_overshoot_fraction_joints"] = step_overshoot(run, joints=True)
+        if (run.time >= run.config.controller.step_time_s).sum() >= 2:
+            out["step_overshoot_fraction_tip"] = step_overshoot(run)
+            out["step_overshoot_fraction_joints"] = step_overshoot(run, joints=True)
+        else:  # a run shorter than the step time has no step response
+            keys = ("step_overshoot_fraction_tip", "step_overshoot_fraction_joints")
+            out["not_applicable"] = dict.fromkeys(keys, _before_step(run))
     if run.config.controller_name == "input_lengths":
-        out["input_length_rms_error_fraction"] = input_length_error(run)
+        half = 0.5 / run.config.controller.frequency_hz
+        if run.time[-1] >= half:
+            out["input_length_rms_error_fraction"] = input_length_error(run)
+        else:  # the error is measured after the first half period only
+            out.setdefault("not_applicable", {})["input_length_rms_error_fraction"] = (
+                f"the run ends at t = {run.time[-1]:.4g} s, before the first half period "
+                f"({half:.4g} s)"
+            )
         short = out["input_shortening_max_mm"]
         out["input_b_to_a_shortening_ratio"] = short[1] / max(short[0], 1e-12)
     return out

@@ -15,9 +15,12 @@ import math
 import mujoco
 import numpy as np
 
-from biosim.core.schema import Bool, FiniteFloat, NonNegativeFloat, params_dataclass
+from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.link import names
-from biosim.systems.link.params import LinkParams
+from biosim.systems.link.params import Angle, LinkParams
+
+Gain = bounded(0.0, 1e9)  # N m/rad, N m s/rad
+Frequency = bounded(0.0, 1e3)  # Hz
 
 
 @params_dataclass
@@ -30,10 +33,10 @@ class HingePDConfig:
         gravity_compensation: add m g n l sin(theta) at the measured length.
     """
 
-    kp_n_m_per_rad: NonNegativeFloat = 200.0
-    kd_n_m_s_per_rad: NonNegativeFloat = 10.0
-    amplitude_deg: FiniteFloat = 30.0
-    frequency_hz: NonNegativeFloat = 0.5
+    kp_n_m_per_rad: Gain = 200.0
+    kd_n_m_s_per_rad: Gain = 10.0
+    amplitude_deg: Angle = 30.0
+    frequency_hz: Frequency = 0.5
     gravity_compensation: Bool = True
 
 
@@ -48,11 +51,11 @@ class PrescribedSwingConfig:
         length_frequency_hz: f_l of the length oscillation.
     """
 
-    amplitude_deg: FiniteFloat = 30.0
-    frequency_hz: NonNegativeFloat = 0.5
-    offset_deg: FiniteFloat = 0.0
-    length_amplitude_m: FiniteFloat = 0.0
-    length_frequency_hz: NonNegativeFloat = 1.0
+    amplitude_deg: Angle = 30.0
+    frequency_hz: Frequency = 0.5
+    offset_deg: Angle = 0.0
+    length_amplitude_m: bounded(-10.0, 10.0) = 0.0
+    length_frequency_hz: Frequency = 1.0
 
 
 class HingePD:
@@ -120,7 +123,7 @@ class PrescribedSwing:
         self._qvel = np.zeros(model.nv)
         self._qacc = np.zeros(model.nv)
 
-    def reference(
+    def prescribed_state(
         self, model: mujoco.MjModel, t: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(qpos, qvel, qacc)`` of the imposed swing at time ``t`` (s)."""

@@ -9,13 +9,17 @@ its ref. [20], are not published), and the stiffness is the start value F / dl_m
 from __future__ import annotations
 
 import math
-from typing import Annotated
 
-from pydantic import Field, Strict
+from biosim.core.schema import bounded, params_dataclass
 
-from biosim.core.schema import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
-
-Ratio = Annotated[float, Strict(), Field(gt=0, lt=1)]
+Ratio = bounded(1e-3, 0.999)
+# Physically meaningful ranges (SI): absurd values are rejected before anything is built.
+Mass = bounded(1e-6, 1e4)  # kg
+Length = bounded(1e-4, 10.0)  # m
+Inertia = bounded(1e-9, 1e4)  # kg m^2
+Stiffness = bounded(1e-3, 1e9)  # N/m
+Gravity = bounded(1e-3, 1e3)  # m/s^2
+Angle = bounded(-3600.0, 3600.0)  # deg
 
 
 @params_dataclass
@@ -42,22 +46,22 @@ class LinkParams:
             is 1e-6 of m and is part of the reference equations the tests integrate.
         link_body_mass_kg: marker mass of the hinge body, at the pole (no gravity moment).
         coupling_timeconst_s: solref time constant of the equality keeping the COM at n*l;
-            must stay above 2 timesteps.
+            at least 2 timesteps (``check_config`` of the system enforces it).
     """
 
-    mass_kg: PositiveFloat = 9.912
-    rest_length_m: PositiveFloat = 0.4715
+    mass_kg: Mass = 9.912
+    rest_length_m: Length = 0.4715
     com_ratio: Ratio = 0.591
-    inertia_com_kg_m2: PositiveFloat = 0.2385
-    stiffness_n_per_m: PositiveFloat = 22900.0
-    damping_ratio: NonNegativeFloat = 0.2
-    hinge_damping_n_m_s_per_rad: NonNegativeFloat = 0.0
-    gravity_m_per_s2: PositiveFloat = 9.81
-    pivot_height_m: PositiveFloat = 1.0
-    max_hinge_torque_n_m: PositiveFloat = 100.0
-    end_mass_kg: PositiveFloat = 1e-5
-    link_body_mass_kg: PositiveFloat = 1e-4
-    coupling_timeconst_s: PositiveFloat = 1e-3
+    inertia_com_kg_m2: Inertia = 0.2385
+    stiffness_n_per_m: Stiffness = 22900.0
+    damping_ratio: bounded(0.0, 100.0) = 0.2
+    hinge_damping_n_m_s_per_rad: bounded(0.0, 1e6) = 0.0
+    gravity_m_per_s2: Gravity = 9.81
+    pivot_height_m: Length = 1.0
+    max_hinge_torque_n_m: bounded(1e-6, 1e6) = 100.0
+    end_mass_kg: Mass = 1e-5
+    link_body_mass_kg: Mass = 1e-4
+    coupling_timeconst_s: bounded(1e-6, 1.0) = 1e-3
 
     @property
     def length_damping_n_s_per_m(self) -> float:
@@ -86,7 +90,7 @@ class LinkInitialState:
         length_rate_m_per_s: l'(0) (deformable only).
     """
 
-    hinge_angle_deg: FiniteFloat = 60.0
-    hinge_rate_deg_per_s: FiniteFloat = 0.0
-    length_change_m: FiniteFloat = 0.0
-    length_rate_m_per_s: FiniteFloat = 0.0
+    hinge_angle_deg: Angle = 60.0
+    hinge_rate_deg_per_s: bounded(-1e5, 1e5) = 0.0
+    length_change_m: bounded(-10.0, 10.0) = 0.0
+    length_rate_m_per_s: bounded(-1e3, 1e3) = 0.0

@@ -14,6 +14,7 @@ from biosim.core.controller import NoGains, make_zero_controller
 from biosim.core.plots import Panel, time_series_png
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
+from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.link import kinematics, names
 from biosim.systems.link.builder import VARIANTS, build
@@ -328,6 +329,20 @@ def plots(run: RunData, out_dir: Path) -> None:
     time_series_png(out_dir / "link_swing.png", t, panels, title=f"link ({run.config.variant})")
 
 
+def check_config(cfg: Any) -> None:
+    """The deformable link's length coupling (an equality, solref time constant) must span at
+    least 2 physics steps; a faster constraint than the integrator can resolve diverges."""
+    if cfg.variant != "deformable":
+        return
+    tau, dt = cfg.params.coupling_timeconst_s, cfg.sim.timestep_s
+    if tau < 2.0 * dt * (1.0 - 1e-9):
+        raise ConfigError(
+            "params.coupling_timeconst_s",
+            tau,
+            f"at least 2 timesteps (2 x sim.timestep_s = {2.0 * dt:.6g} s)",
+        )
+
+
 SYSTEM = SystemEntry(
     name="link",
     summary="variable-length link on a fixed pivot ([exo12] Sec. II.B)",
@@ -354,4 +369,5 @@ SYSTEM = SystemEntry(
     metrics=metrics,
     paper_checks=PAPER_CHECKS,
     plots=plots,
+    check_config=check_config,
 )

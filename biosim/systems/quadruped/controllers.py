@@ -35,17 +35,13 @@ import mujoco
 import numpy as np
 
 from biosim.core.contact import ContactReader
-from biosim.core.schema import (
-    FiniteFloat,
-    NonNegativeFloat,
-    PositiveFloat,
-    PositiveInt,
-    params_dataclass,
-)
+from biosim.core.schema import bounded, bounded_int, params_dataclass
 from biosim.systems.quadruped import kinematics, names
 from biosim.systems.quadruped.builder import contact_groups
 from biosim.systems.quadruped.builder import legs as model_legs
-from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedParams
+from biosim.systems.quadruped.params import PSI_RANGE_RAD, Angle, Factor, QuadrupedParams
+
+Gain = bounded(0.0, 1e6)  # N m/rad, N m s/rad, N m s/m per physical leg
 
 
 class Phase(enum.IntEnum):
@@ -75,16 +71,16 @@ class StanceGains:
             compresses / extends (higher on the way out injects energy).
     """
 
-    pitch_ref_rad: FiniteFloat = 0.0
-    pitch_kp_n_m_per_rad: NonNegativeFloat = 10.2
-    pitch_kd_n_m_s_per_rad: NonNegativeFloat = 2.1
-    hip_thrust_n_m: FiniteFloat = 10.85
-    hip_thrust_per_speed_n_m_s_per_m: NonNegativeFloat = 10.1
-    knee_kp_n_m_per_rad: NonNegativeFloat = 59.0
-    knee_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
-    extend_c_angle_rad: FiniteFloat = -0.06
-    appendage_compression: PositiveFloat = 1.0
-    appendage_extension: PositiveFloat = 1.88
+    pitch_ref_rad: Angle = 0.0
+    pitch_kp_n_m_per_rad: Gain = 10.2
+    pitch_kd_n_m_s_per_rad: Gain = 2.1
+    hip_thrust_n_m: bounded(-1e4, 1e4) = 10.85
+    hip_thrust_per_speed_n_m_s_per_m: Gain = 10.1
+    knee_kp_n_m_per_rad: Gain = 59.0
+    knee_kd_n_m_s_per_rad: Gain = 2.0
+    extend_c_angle_rad: Angle = -0.06
+    appendage_compression: Factor = 1.0
+    appendage_extension: Factor = 1.88
 
 
 @params_dataclass
@@ -107,13 +103,13 @@ class SwingGains:
         appendage: appendage factor in the air.
     """
 
-    hip_kp_n_m_per_rad: NonNegativeFloat = 100.0
-    hip_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
-    knee_kp_n_m_per_rad: NonNegativeFloat = 100.0
-    knee_kd_n_m_s_per_rad: NonNegativeFloat = 2.0
-    touchdown_c_angle_rad: FiniteFloat = 1.37
-    retract_c_angle_rad: FiniteFloat = 1.51
-    appendage: PositiveFloat = 1.0
+    hip_kp_n_m_per_rad: Gain = 100.0
+    hip_kd_n_m_s_per_rad: Gain = 2.0
+    knee_kp_n_m_per_rad: Gain = 100.0
+    knee_kd_n_m_s_per_rad: Gain = 2.0
+    touchdown_c_angle_rad: Angle = 1.37
+    retract_c_angle_rad: Angle = 1.51
+    appendage: Factor = 1.0
 
 
 @params_dataclass
@@ -138,12 +134,12 @@ class BoundConfig:
     the achieved speed is set by the thrust the stance knee and hip can deliver.
     """
 
-    target_speed_m_per_s: FiniteFloat = 2.04
-    speed_gain_s: NonNegativeFloat = 0.052
-    lift_off_psi_rad: PositiveFloat = PSI_RANGE_RAD
-    max_touchdown_angle_rad: PositiveFloat = 0.6
-    stance_time_init_s: PositiveFloat = 0.15
-    debounce_steps: PositiveInt = 3
+    target_speed_m_per_s: bounded(-100.0, 100.0) = 2.04
+    speed_gain_s: bounded(0.0, 100.0) = 0.052
+    lift_off_psi_rad: bounded(1e-3, math.pi) = PSI_RANGE_RAD
+    max_touchdown_angle_rad: bounded(1e-3, math.pi) = 0.6
+    stance_time_init_s: bounded(1e-3, 10.0) = 0.15
+    debounce_steps: bounded_int(1, 10_000) = 3
     back: StanceGains = StanceGains()
     front: StanceGains = StanceGains(
         pitch_kp_n_m_per_rad=12.7, knee_kp_n_m_per_rad=58.0, extend_c_angle_rad=-0.08

@@ -14,9 +14,17 @@ from typing import Annotated, Literal
 
 from pydantic import Field, Strict
 
-from biosim.core.schema import FiniteFloat, NonNegativeFloat, PositiveFloat, params_dataclass
+from biosim.core.schema import bounded, params_dataclass
 
 PositiveInt = Annotated[int, Strict(), Field(gt=2, le=64)]
+# Physically meaningful ranges (SI): absurd values are rejected before anything is built.
+Mass = bounded(1e-6, 1e4)  # kg
+Length = bounded(1e-4, 10.0)  # m
+Inertia = bounded(1e-9, 1e4)  # kg m^2
+Stiffness = bounded(1e-3, 1e9)  # N/m
+Torque = bounded(1e-6, 1e6)  # N m
+Factor = bounded(1e-3, 1e3)  # appendage stiffness factor
+Angle = bounded(-2 * math.pi, 2 * math.pi)  # rad
 
 #: [cleg] Table 2: psi runs -0.8722 .. +0.8722 rad each cycle (Table 1: psi(0) = -0.8722).
 PSI_RANGE_RAD = 0.8722
@@ -75,39 +83,39 @@ class QuadrupedParams:
         gravity_m_per_s2: g.
     """
 
-    body_mass_kg: PositiveFloat = 23.0
-    body_pitch_inertia_kg_m2: PositiveFloat = 1.091
-    hip_spacing_m: PositiveFloat = 0.8
-    hip_half_width_m: PositiveFloat = 0.15
-    link1_length_m: PositiveFloat = 0.325
-    link1_mass_kg: PositiveFloat = 0.85
-    link1_inertia_kg_m2: PositiveFloat = 0.020
-    c_leg_radius_m: PositiveFloat = 0.1625
-    c_leg_mass_kg: PositiveFloat = 0.82
-    c_leg_inertia_kg_m2: PositiveFloat = 0.019
+    body_mass_kg: Mass = 23.0
+    body_pitch_inertia_kg_m2: Inertia = 1.091
+    hip_spacing_m: Length = 0.8
+    hip_half_width_m: Length = 0.15
+    link1_length_m: Length = 0.325
+    link1_mass_kg: Mass = 0.85
+    link1_inertia_kg_m2: Inertia = 0.020
+    c_leg_radius_m: Length = 0.1625
+    c_leg_mass_kg: Mass = 0.82
+    c_leg_inertia_kg_m2: Inertia = 0.019
     c_leg_arc_half_angle_rad: Annotated[float, Strict(), Field(gt=0.5, lt=math.pi)] = (
         2 * PSI_RANGE_RAD + 0.1
     )
     n_arc_capsules: PositiveInt = 18
-    arc_capsule_radius_m: PositiveFloat = 0.012
-    friction: PositiveFloat = 0.35
+    arc_capsule_radius_m: Length = 0.012
+    friction: bounded(1e-4, 10.0) = 0.35
     incline_rad: Annotated[float, Strict(), Field(ge=-0.5, le=0.5)] = 0.1
-    leg_stiffness_n_per_m: PositiveFloat = 3600.0
+    leg_stiffness_n_per_m: Stiffness = 3600.0
     stiffness_law: Literal["consistent", "as_published"] = "consistent"
     consistent_law_c: Annotated[float, Strict(), Field(ge=0, lt=math.pi / (2 * PSI_RANGE_RAD))] = (
         1.0
     )
-    published_law_c: FiniteFloat = 10.0
-    published_law_psi0_rad: FiniteFloat = 0.0
-    appendage_min: PositiveFloat = 0.5
-    appendage_max: PositiveFloat = 2.0
-    chord_travel_m: PositiveFloat = 0.12
-    chord_damping_n_s_per_m: NonNegativeFloat = 44.0
-    joint_damping_n_m_s_per_rad: NonNegativeFloat = 0.05
-    hip_torque_max_n_m: PositiveFloat = 80.0
-    knee_torque_max_n_m: PositiveFloat = 100.0
-    contact_timeconst_s: PositiveFloat = 0.01
-    gravity_m_per_s2: PositiveFloat = 9.81
+    published_law_c: bounded(-1e3, 1e3) = 10.0
+    published_law_psi0_rad: Angle = 0.0
+    appendage_min: Factor = 0.5
+    appendage_max: Factor = 2.0
+    chord_travel_m: Length = 0.12
+    chord_damping_n_s_per_m: bounded(0.0, 1e9) = 44.0
+    joint_damping_n_m_s_per_rad: bounded(0.0, 1e6) = 0.05
+    hip_torque_max_n_m: Torque = 80.0
+    knee_torque_max_n_m: Torque = 100.0
+    contact_timeconst_s: bounded(1e-6, 1.0) = 0.01
+    gravity_m_per_s2: bounded(1e-3, 1e3) = 9.81
 
     def __post_init__(self) -> None:
         if self.appendage_max < self.appendage_min:
@@ -151,11 +159,11 @@ class QuadrupedInitialState:
         clearance_m: start this far above the slope (settles onto the legs).
     """
 
-    pitch_rad: FiniteFloat = 0.0
-    back_hip_rad: FiniteFloat = 0.0
-    front_hip_rad: FiniteFloat = 0.0
-    back_knee_rad: FiniteFloat = 0.0
-    front_knee_rad: FiniteFloat = 0.0
-    forward_speed_m_per_s: FiniteFloat = 0.0
-    pitch_rate_rad_per_s: FiniteFloat = 0.0
-    clearance_m: NonNegativeFloat = 0.002
+    pitch_rad: Angle = 0.0
+    back_hip_rad: Angle = 0.0
+    front_hip_rad: Angle = 0.0
+    back_knee_rad: Angle = 0.0
+    front_knee_rad: Angle = 0.0
+    forward_speed_m_per_s: bounded(-100.0, 100.0) = 0.0
+    pitch_rate_rad_per_s: bounded(-1e3, 1e3) = 0.0
+    clearance_m: bounded(0.0, 10.0) = 0.002

@@ -1,0 +1,258 @@
+<mujoco model="exoskeleton">
+  <compiler angle="radian"/>
+
+  <option timestep="0.00025" integrator="RK4">
+    <flag contact="disable" energy="enable"/>
+  </option>
+
+  <visual>
+    <global offwidth="1280" offheight="960"/>
+    <quality shadowsize="1024"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.6 0.6 0.6"/>
+  </visual>
+
+  <asset>
+    <texture type="skybox" colorspace="auto" name="skybox" builtin="gradient" rgb1="0.55 0.7 0.85" rgb2="0.05 0.08 0.12" width="256" height="1536"/>
+    <texture type="2d" colorspace="auto" name="grid" builtin="checker" mark="edge" rgb1="0.22 0.26 0.3" rgb2="0.3 0.34 0.38" markrgb="0.6 0.6 0.6" width="300" height="300"/>
+    <material name="grid" texture="grid" texuniform="true" reflectance="0.1"/>
+  </asset>
+
+  <worldbody>
+    <geom name="floor" size="5 5 0.05" type="plane" contype="0" conaffinity="0" material="grid"/>
+    <light name="key_light" pos="0.5 -2 3" type="directional"/>
+    <body name="foot_s">
+      <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+      <joint name="phi1" axis="0 -1 0"/>
+      <geom name="foot_s_upper_geom" size="0.018 0.058475" pos="0.058475 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+      <site name="foot_s_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+      <body name="foot_s_com" pos="0.11695 0 0">
+        <inertial pos="0 0 0" mass="0.959" diaginertia="0.00346534 0.00346534 0.00346534"/>
+        <joint name="foot_s_com_slide" type="slide" stiffness="64082.8" damping="1685.65" axis="1 0 0"/>
+        <geom name="foot_s_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+      </body>
+      <body name="foot_s_end" pos="0.2339 0 0">
+        <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+        <joint name="len1" type="slide" axis="1 0 0"/>
+        <geom name="foot_s_lower_geom" size="0.0135 0.058475" pos="-0.058475 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+        <site name="foot_s_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+        <body name="shank_s">
+          <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+          <joint name="phi2" axis="0 -1 0"/>
+          <geom name="shank_s_upper_geom" size="0.018 0.106276" pos="0.106276 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+          <site name="shank_s_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+          <body name="shank_s_com" pos="0.212553 0 0">
+            <inertial pos="0 0 0" mass="3.031" diaginertia="0.0290017 0.0290017 0.0290017"/>
+            <joint name="shank_s_com_slide" type="slide" stiffness="302844" damping="3250.32" axis="1 0 0"/>
+            <geom name="shank_s_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+          </body>
+          <body name="shank_s_end" pos="0.3836 0 0">
+            <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+            <joint name="len2" type="slide" axis="1 0 0"/>
+            <geom name="shank_s_lower_geom" size="0.0135 0.0855236" pos="-0.0855236 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+            <site name="shank_s_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+            <body name="thigh_s">
+              <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+              <joint name="phi3" axis="0 -1 0"/>
+              <geom name="thigh_s_upper_geom" size="0.018 0.13921" pos="0.13921 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+              <site name="thigh_s_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+              <body name="thigh_s_com" pos="0.278421 0 0">
+                <inertial pos="0 0 0" mass="9.912" diaginertia="0.238515 0.238515 0.238515"/>
+                <joint name="thigh_s_com_slide" type="slide" stiffness="150918" damping="2030.8" axis="1 0 0"/>
+                <geom name="thigh_s_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+              </body>
+              <body name="thigh_s_end" pos="0.4715 0 0">
+                <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                <joint name="len3" type="slide" axis="1 0 0"/>
+                <geom name="thigh_s_lower_geom" size="0.0135 0.0965396" pos="-0.0965396 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.25 0.5 0.85 1" density="0"/>
+                <site name="thigh_s_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                <body name="thigh_w">
+                  <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                  <joint name="phi4" axis="0 -1 0"/>
+                  <geom name="thigh_w_upper_geom" size="0.018 0.101986" pos="0.101986 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                  <site name="thigh_w_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                  <body name="thigh_w_com" pos="0.203972 0 0">
+                    <inertial pos="0 0 0" mass="9.912" diaginertia="0.266187 0.266187 0.266187"/>
+                    <joint name="thigh_w_com_slide" type="slide" stiffness="58191.2" damping="560.198" axis="1 0 0"/>
+                    <geom name="thigh_w_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                  </body>
+                  <body name="thigh_w_end" pos="0.4981 0 0">
+                    <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                    <joint name="len4" type="slide" axis="1 0 0"/>
+                    <geom name="thigh_w_lower_geom" size="0.0135 0.147064" pos="-0.147064 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                    <site name="thigh_w_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                    <body name="shank_w">
+                      <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                      <joint name="phi5" axis="0 -1 0"/>
+                      <geom name="shank_w_upper_geom" size="0.018 0.0851446" pos="0.0851446 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                      <site name="shank_w_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                      <body name="shank_w_com" pos="0.170289 0 0">
+                        <inertial pos="0 0 0" mass="3.031" diaginertia="0.0287452 0.0287452 0.0287452"/>
+                        <joint name="shank_w_com_slide" type="slide" stiffness="17611.3" damping="148.768" axis="1 0 0"/>
+                        <geom name="shank_w_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                      </body>
+                      <body name="shank_w_end" pos="0.3819 0 0">
+                        <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                        <joint name="len5" type="slide" axis="1 0 0"/>
+                        <geom name="shank_w_lower_geom" size="0.0135 0.105805" pos="-0.105805 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                        <site name="shank_w_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                        <body name="foot_w">
+                          <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                          <joint name="phi6" axis="0 -1 0"/>
+                          <geom name="foot_w_upper_geom" size="0.018 0.0586" pos="0.0586 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                          <site name="foot_w_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                          <body name="foot_w_com" pos="0.1172 0 0">
+                            <inertial pos="0 0 0" mass="0.959" diaginertia="0.00348017 0.00348017 0.00348017"/>
+                            <joint name="foot_w_com_slide" type="slide" stiffness="8151.2" damping="35.3655" axis="1 0 0"/>
+                            <geom name="foot_w_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                          </body>
+                          <body name="foot_w_end" pos="0.2344 0 0">
+                            <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                            <joint name="len6" type="slide" axis="1 0 0"/>
+                            <geom name="foot_w_lower_geom" size="0.0135 0.0586" pos="-0.0586 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.45 0.25 1" density="0"/>
+                            <site name="foot_w_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                          </body>
+                        </body>
+                      </body>
+                    </body>
+                  </body>
+                </body>
+                <body name="body_1">
+                  <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                  <joint name="phi7" axis="0 -1 0"/>
+                  <geom name="body_1_upper_geom" size="0.025 0.160178" pos="0.160178 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.45 0.7 0.45 1" density="0"/>
+                  <site name="body_1_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                  <body name="body_1_com" pos="0.320356 0 0">
+                    <inertial pos="0 0 0" mass="17.64" diaginertia="0.835278 0.835278 0.835278"/>
+                    <joint name="body_1_com_slide" type="slide" stiffness="68391.4" damping="534.046" axis="1 0 0"/>
+                    <geom name="body_1_com_geom" size="0.04" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                  </body>
+                  <body name="body_1_end" pos="0.5 0 0">
+                    <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                    <joint name="len7" type="slide" axis="1 0 0"/>
+                    <geom name="body_1_lower_geom" size="0.01875 0.0898222" pos="-0.0898222 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.45 0.7 0.45 1" density="0"/>
+                    <site name="body_1_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                    <body name="upper_arm_1">
+                      <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                      <joint name="phi8" axis="0 -1 0"/>
+                      <geom name="upper_arm_1_upper_geom" size="0.018 0.0706781" pos="0.0706781 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                      <site name="upper_arm_1_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                      <body name="upper_arm_1_com" pos="0.141356 0 0">
+                        <inertial pos="0 0 0" mass="1.897" diaginertia="0.00924133 0.00924133 0.00924133"/>
+                        <joint name="upper_arm_1_com_slide" type="slide" stiffness="4166.77" damping="66.245" axis="1 0 0"/>
+                        <geom name="upper_arm_1_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                      </body>
+                      <body name="upper_arm_1_end" pos="0.2449 0 0">
+                        <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                        <joint name="len8" type="slide" axis="1 0 0"/>
+                        <geom name="upper_arm_1_lower_geom" size="0.0135 0.0517719" pos="-0.0517719 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                        <site name="upper_arm_1_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                        <body name="forearm_1">
+                          <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                          <joint name="phi9" axis="0 -1 0"/>
+                          <geom name="forearm_1_upper_geom" size="0.018 0.0820003" pos="0.0820003 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                          <site name="forearm_1_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                          <body name="forearm_1_com" pos="0.164001 0 0">
+                            <inertial pos="0 0 0" mass="1.561" diaginertia="0.0184622 0.0184622 0.0184622"/>
+                            <joint name="forearm_1_com_slide" type="slide" stiffness="932.167" damping="15.2584" axis="1 0 0"/>
+                            <geom name="forearm_1_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                          </body>
+                          <body name="forearm_1_end" pos="0.2398 0 0">
+                            <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                            <joint name="len9" type="slide" axis="1 0 0"/>
+                            <geom name="forearm_1_lower_geom" size="0.0135 0.0378997" pos="-0.0378997 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                            <site name="forearm_1_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                          </body>
+                        </body>
+                      </body>
+                    </body>
+                  </body>
+                </body>
+                <body name="body_2">
+                  <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                  <joint name="phi12" axis="0 -1 0"/>
+                  <geom name="body_2_upper_geom" size="0.025 0.160178" pos="0.160178 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.45 0.7 0.45 1" density="0"/>
+                  <site name="body_2_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                  <body name="body_2_com" pos="0.320356 0 0">
+                    <inertial pos="0 0 0" mass="17.64" diaginertia="0.835278 0.835278 0.835278"/>
+                    <joint name="body_2_com_slide" type="slide" stiffness="68255.2" damping="533.514" axis="1 0 0"/>
+                    <geom name="body_2_com_geom" size="0.04" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                  </body>
+                  <body name="body_2_end" pos="0.5 0 0">
+                    <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                    <joint name="len12" type="slide" axis="1 0 0"/>
+                    <geom name="body_2_lower_geom" size="0.01875 0.0898222" pos="-0.0898222 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.45 0.7 0.45 1" density="0"/>
+                    <site name="body_2_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                    <body name="upper_arm_2">
+                      <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                      <joint name="phi10" axis="0 -1 0"/>
+                      <geom name="upper_arm_2_upper_geom" size="0.018 0.0709667" pos="0.0709667 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                      <site name="upper_arm_2_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                      <body name="upper_arm_2_com" pos="0.141933 0 0">
+                        <inertial pos="0 0 0" mass="1.897" diaginertia="0.00931696 0.00931696 0.00931696"/>
+                        <joint name="upper_arm_2_com_slide" type="slide" stiffness="3829.09" damping="63.504" axis="1 0 0"/>
+                        <geom name="upper_arm_2_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                      </body>
+                      <body name="upper_arm_2_end" pos="0.2459 0 0">
+                        <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                        <joint name="len10" type="slide" axis="1 0 0"/>
+                        <geom name="upper_arm_2_lower_geom" size="0.0135 0.0519833" pos="-0.0519833 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                        <site name="upper_arm_2_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                        <body name="forearm_2">
+                          <inertial pos="0 0 0" mass="0.0001" diaginertia="1e-09 1e-09 1e-09"/>
+                          <joint name="phi11" axis="0 -1 0"/>
+                          <geom name="forearm_2_upper_geom" size="0.018 0.082697" pos="0.082697 0 0" quat="0.707107 0 -0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                          <site name="forearm_2_start_site" size="0.015" rgba="0.9 0.9 0.2 1"/>
+                          <body name="forearm_2_com" pos="0.165394 0 0">
+                            <inertial pos="0 0 0" mass="1.561" diaginertia="0.0187122 0.0187122 0.0187122"/>
+                            <joint name="forearm_2_com_slide" type="slide" stiffness="2032.73" damping="22.5321" axis="1 0 0"/>
+                            <geom name="forearm_2_com_geom" size="0.0288" contype="0" conaffinity="0" rgba="0.85 0.45 0.2 1"/>
+                          </body>
+                          <body name="forearm_2_end" pos="0.2421 0 0">
+                            <inertial pos="0 0 0" mass="0.01" diaginertia="1e-09 1e-09 1e-09"/>
+                            <joint name="len11" type="slide" axis="1 0 0"/>
+                            <geom name="forearm_2_lower_geom" size="0.0135 0.038353" pos="-0.038353 0 0" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" rgba="0.7 0.55 0.8 1" density="0"/>
+                            <site name="forearm_2_end_site" size="0.012" rgba="1 0.3 0.2 1"/>
+                          </body>
+                        </body>
+                      </body>
+                    </body>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <equality>
+    <joint name="foot_s_length_coupling" joint1="len1" joint2="foot_s_com_slide" polycoef="0 2 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="shank_s_length_coupling" joint1="len2" joint2="shank_s_com_slide" polycoef="0 1.80473 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="thigh_s_length_coupling" joint1="len3" joint2="thigh_s_com_slide" polycoef="0 1.69348 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="thigh_w_length_coupling" joint1="len4" joint2="thigh_w_com_slide" polycoef="0 2.442 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="shank_w_length_coupling" joint1="len5" joint2="shank_w_com_slide" polycoef="0 2.24266 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="foot_w_length_coupling" joint1="len6" joint2="foot_w_com_slide" polycoef="0 2 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="body_1_length_coupling" joint1="len7" joint2="body_1_com_slide" polycoef="0 1.56077 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="upper_arm_1_length_coupling" joint1="len8" joint2="upper_arm_1_com_slide" polycoef="0 1.7325 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="forearm_1_length_coupling" joint1="len9" joint2="forearm_1_com_slide" polycoef="0 1.46219 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="body_2_length_coupling" joint1="len12" joint2="body_2_com_slide" polycoef="0 1.56077 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="upper_arm_2_length_coupling" joint1="len10" joint2="upper_arm_2_com_slide" polycoef="0 1.7325 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+    <joint name="forearm_2_length_coupling" joint1="len11" joint2="forearm_2_com_slide" polycoef="0 1.46378 0 0 0" solref="0.0005" solimp="0.9999 0.9999"/>
+  </equality>
+
+  <actuator>
+    <general name="M1" joint="phi1" ctrlrange="-1000 1000" ctrllimited="true"/>
+    <general name="M2" joint="phi2" ctrlrange="-500 500" ctrllimited="true"/>
+    <general name="M3" joint="phi3" ctrlrange="-400 400" ctrllimited="true"/>
+    <general name="M4" joint="phi4" ctrlrange="-300 300" ctrllimited="true"/>
+    <general name="M5" joint="phi5" ctrlrange="-200 200" ctrllimited="true"/>
+    <general name="M6" joint="phi6" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="M7" joint="phi7" ctrlrange="-400 400" ctrllimited="true"/>
+    <general name="M8" joint="phi8" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="M9" joint="phi9" ctrlrange="-60 60" ctrllimited="true"/>
+    <general name="M10" joint="phi10" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="M11" joint="phi11" ctrlrange="-60 60" ctrllimited="true"/>
+    <general name="M12" joint="phi12" ctrlrange="-400 400" ctrllimited="true"/>
+  </actuator>
+</mujoco>
