@@ -268,7 +268,7 @@ def _unbounded_fields(cls: type, prefix: str) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("system", ["link", "centipede", "quadruped"])
+@pytest.mark.parametrize("system", list(SYSTEMS))
 def test_every_parameter_and_gain_has_a_range(system: str) -> None:
     entry = SYSTEMS[system]
     missing = _unbounded_fields(entry.params_cls, "params")

@@ -12,8 +12,8 @@ The paper leaves the controller open (an optimal-control problem, [exo12] Sec. V
 not say what it held equal between its rigid and deformable runs; this is our stated choice.
 
 ``prescribed_step`` is the prescribed-motion run mode (:mod:`biosim.core.inverse`): the hinges
-follow the reference exactly with every length held at rest, and ``mj_inverse`` gives the
-moments (and, deformable, the axial forces that would hold the lengths).
+follow the reference exactly with every length held at its initial value, and ``mj_inverse``
+gives the moments (and, deformable, the axial forces that would hold the lengths there).
 """
 
 from __future__ import annotations
@@ -24,7 +24,8 @@ import mujoco
 import numpy as np
 from pydantic import Field, Strict
 
-from biosim.core.schema import Bool, NonNegativeFloat, params_dataclass
+from biosim.core.inverse import JointTrajectoryMotion
+from biosim.core.schema import Bool, params_dataclass
 from biosim.systems.exoskeleton import names
 from biosim.systems.exoskeleton.builder import build
 from biosim.systems.exoskeleton.params import ExoParams
@@ -44,8 +45,8 @@ class TrackingConfig:
         period_s: stride period of the gait table (cadence).
     """
 
-    kp_n_m_per_rad: NonNegativeFloat = 300.0
-    kd_n_m_s_per_rad: NonNegativeFloat = 30.0
+    kp_n_m_per_rad: Annotated[float, Strict(), Field(ge=0.0, le=1e5)] = 300.0
+    kd_n_m_s_per_rad: Annotated[float, Strict(), Field(ge=0.0, le=1e4)] = 30.0
     feedforward: Bool = True
     period_s: Period = 1.05
 
@@ -128,30 +129,6 @@ class StepTracker:
         return {"feedforward_n_m": self._ff.copy(), "tracking_error_rad": self._err.copy()}
 
 
-class PrescribedStep:
-    """:class:`~biosim.core.inverse.PrescribedMotion` along the reference, lengths at rest."""
-
-    def __init__(
-        self, cfg: PrescribedStepConfig, params: ExoParams, variant: str, model: mujoco.MjModel
-    ) -> None:
-        self.step = StepReference(params, cfg.period_s)
-        self._q = np.array([model.joint(names.hinge(i)).qposadr[0] for i in range(1, 13)])
-        self._v = np.array([model.joint(names.hinge(i)).dofadr[0] for i in range(1, 13)])
-
-    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
-        self._qpos = np.zeros(model.nq)
-        self._qvel = np.zeros(model.nv)
-        self._qacc = np.zeros(model.nv)
-
-    def prescribed_state(
-        self, model: mujoco.MjModel, t: float
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(qpos, qvel, qacc)``: the reference hinges, every length at rest."""
-        q, qd, qdd = self.step.evaluate(t)
-        self._qpos[self._q], self._qvel[self._v], self._qacc[self._v] = q, qd, qdd
-        return self._qpos, self._qvel, self._qacc
-
-
 def make_tracker(
     cfg: TrackingConfig, params: ExoParams, variant: str, model: mujoco.MjModel
 ) -> StepTracker:
@@ -161,6 +138,9 @@ def make_tracker(
 
 def make_prescribed(
     cfg: PrescribedStepConfig, params: ExoParams, variant: str, model: mujoco.MjModel
-) -> PrescribedStep:
-    """``ControllerEntry.make`` of :class:`PrescribedStep`."""
-    return PrescribedStep(cfg, params, variant, model)
+) -> JointTrajectoryMotion:
+    """``ControllerEntry.make`` of the prescribed step: the twelve hinges follow the reference
+    exactly (:class:`~biosim.core.inverse.JointTrajectoryMotion`); the lengths stay at their
+    initial values (the equilibrium lengths by default)."""
+    reference = StepReference(params, cfg.period_s)
+    return JointTrajectoryMotion(model, [names.hinge(i) for i in range(1, 13)], reference.evaluate)

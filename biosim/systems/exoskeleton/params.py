@@ -26,9 +26,11 @@ from typing import Annotated, Literal
 from pydantic import Field, Strict
 
 from biosim.common.anthropometry import load_table, scale_to_subject
-from biosim.core.schema import Bool, FiniteFloat, PositiveFloat, params_dataclass
+from biosim.core.schema import Bool, params_dataclass
 from biosim.systems.exoskeleton import names
 
+#: An initial hinge offset (deg): at most a full turn either way.
+Offset = Annotated[float, Strict(), Field(ge=-360.0, le=360.0)]
 Length = Annotated[float, Strict(), Field(gt=0.05, le=1.0, allow_inf_nan=False)]
 Stiffness = Annotated[float, Strict(), Field(gt=1.0, le=1e9, allow_inf_nan=False)]
 Torque = Annotated[float, Strict(), Field(gt=0.0, le=5000.0, allow_inf_nan=False)]
@@ -124,7 +126,7 @@ class ExoParams:
         1000.0, 500.0, 400.0, 300.0, 200.0, 100.0,
         400.0, 100.0, 60.0, 100.0, 60.0, 400.0,
     )  # fmt: skip
-    gravity_m_per_s2: PositiveFloat = 9.81
+    gravity_m_per_s2: Annotated[float, Strict(), Field(gt=0.0, le=30.0)] = 9.81
     ankle_height_m: Annotated[float, Strict(), Field(gt=0.0, le=0.15)] = 0.08
 
     def __post_init__(self) -> None:
@@ -173,8 +175,8 @@ class ExoInitialState:
     from_reference: Bool = True
     hanging: Bool = False
     hinge_offsets_deg: tuple[
-        FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat,
-        FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat, FiniteFloat,
+        Offset, Offset, Offset, Offset, Offset, Offset,
+        Offset, Offset, Offset, Offset, Offset, Offset,
     ] = (0.0,) * 12  # fmt: skip
     lengths: Literal["equilibrium", "rest"] = "equilibrium"
     length_change_m: Annotated[float, Strict(), Field(ge=-0.05, le=0.05)] = 0.0
