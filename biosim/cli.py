@@ -1,4 +1,4 @@
-"""``biosim`` command line: ``run``, ``compare``, ``build``, ``list``.
+"""``biosim`` command line: ``run``, ``compare``, ``sweep``, ``build``, ``list``.
 
 Exit status: 0 success, 1 ``build --check`` found drift or a paper (``run``) or comparison
 (``compare``) gate failed with ``--strict``, 2 invalid input (config, parameter, output path,
@@ -88,6 +88,32 @@ def _parser() -> argparse.ArgumentParser:
         "default: the system's compare_signals, else the first 3 joint coordinates",
     )
 
+    sw = sub.add_parser("sweep", help="run one config over axes of overrides (a sweep file)")
+    sw.add_argument("sweep", help="YAML sweep file (configs/sweeps/*.yaml)")
+    sw.add_argument("--workers", type=int, help="cases run in parallel (default: all cores)")
+    sw.add_argument(
+        "--backend", choices=("local", "ray"), default="local",
+        help="local: a process pool (default); ray: Ray tasks (pip install -e \".[ray]\")",
+    )  # fmt: skip
+    sw.add_argument(
+        "--address", help="Ray cluster address (auto or host:port); default: start a local one"
+    )
+    sw.add_argument(
+        "--out", type=Path,
+        help="sweep directory (must not exist, unless --resume); "
+        "default runs/sweep-<stem>-<time>",
+    )  # fmt: skip
+    sw.add_argument(
+        "--resume", action="store_true",
+        help="in an existing sweep directory: skip finished cases, rerun missing and failed ones",
+    )  # fmt: skip
+    sw.add_argument("--video", action="store_true", help="render each case's video.mp4")
+    sw.add_argument(
+        "--set", dest="overrides", action="extend", nargs="+", default=[],
+        metavar="KEY.PATH=VALUE", help="override values of the base config (repeatable)",
+    )  # fmt: skip
+    sw.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+
     b = sub.add_parser("build", help="write models/<system>/<variant>.xml from the builders")
     b.add_argument("systems", nargs="*", help="systems to build (default: all)")
     b.add_argument("--all", action="store_true", help="build every registered system")
@@ -121,6 +147,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run(args)
         if args.command == "compare":
             return _compare(args)
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "build":
             return _build(args)
         return _list(args)
@@ -140,13 +168,17 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from biosim.config import load_config
-    from biosim.core.checks import format_table
+    from biosim.core.checks import failed_gates, format_table
     from biosim.runner import run_experiment
 
     cfg = load_config(args.config, args.overrides, seed=args.seed)
     progress = not args.quiet and sys.stderr.isatty()
     result = run_experiment(
-        cfg, out_dir=args.out, video=False if args.no_video else None, progress=progress
+        cfg,
+        out_dir=args.out,
+        video=False if args.no_video else None,
+        progress=progress,
+        verbose=not args.quiet,
     )
     if not args.quiet:
         print(format_table(result.checks))
@@ -156,13 +188,20 @@ def _run(args: argparse.Namespace) -> int:
         print(f"biosim: data up to the divergence kept in {result.run_dir}", file=sys.stderr)
         return EXIT_DIVERGED
     if args.strict and not result.metrics["gates_passed"]:
+        _print_failed_gates("paper", failed_gates(result.checks))
         return EXIT_DRIFT
     return EXIT_OK
 
 
+def _print_failed_gates(what: str, names: Sequence[str]) -> None:
+    """One line on stderr naming the gates that made ``--strict`` exit 1 (also with
+    ``--quiet``, which hides the table)."""
+    print(f"biosim: --strict: {what} gates failed: {', '.join(names) or '?'}", file=sys.stderr)
+
+
 def _compare(args: argparse.Namespace) -> int:
     from biosim.compare import plan_comparison, run_comparison
-    from biosim.core.checks import format_table
+    from biosim.core.checks import failed_gates, format_table
 
     plan = plan_comparison(
         args.config_a,
@@ -174,7 +213,9 @@ def _compare(args: argparse.Namespace) -> int:
         out_dir=args.out,
     )
     progress = not args.quiet and sys.stderr.isatty()
-    result = run_comparison(plan, video=False if args.no_video else None, progress=progress)
+    result = run_comparison(
+        plan, video=False if args.no_video else None, progress=progress, verbose=not args.quiet
+    )
     if not args.quiet:
         print(f"run A: {result.run_a.run_dir}")
         print(f"run B: {result.run_b.run_dir}")
@@ -186,8 +227,45 @@ def _compare(args: argparse.Namespace) -> int:
         print(f"biosim: data up to the divergence kept in {result.out_dir}", file=sys.stderr)
         return EXIT_DIVERGED
     if args.strict and not result.gates_passed:
+        _print_failed_gates("comparison", failed_gates(result.checks))
         return EXIT_DRIFT
     return EXIT_OK
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from biosim.errors import ConfigError
+    from biosim.sweep import import_ray, plan_sweep, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError("--workers", args.workers, "a number of workers >= 1")
+    if args.address is not None and args.backend != "ray":
+        raise ConfigError("--address", args.address, "--backend ray with --address")
+    if args.resume and args.out is None:
+        raise ConfigError("--resume", True, "--out DIR: the sweep directory to resume")
+    if args.backend == "ray":
+        import_ray()  # not installed: exit 2 with the install hint, before anything runs
+    plan = plan_sweep(args.sweep, out_dir=args.out, resume=args.resume, overrides=args.overrides)
+    progress = not args.quiet and sys.stderr.isatty()
+    result = run_sweep(
+        plan,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        video=args.video,
+        progress=progress,
+    )
+    if not args.quiet:
+        print(
+            f"sweep: {len(result.rows)} cases, {result.count('ok')} ok, "
+            f"{result.count('diverged')} diverged, {result.count('failed')} failed "
+            f"({result.ran} run, {result.skipped} finished before) in {result.wall_s:.1f} s"
+        )
+        for r in result.rows:
+            if r["status"] != "ok":
+                label = r["name"] or r["case"]
+                print(f"biosim: case {label} {r['status']}: {r['error']}"[:300], file=sys.stderr)
+    print(f"sweep directory: {result.out_dir}")
+    return EXIT_OK if result.all_ok else EXIT_DIVERGED
 
 
 def _build(args: argparse.Namespace) -> int:

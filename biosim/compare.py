@@ -200,7 +200,7 @@ def plan_comparison(
 
 
 def run_comparison(
-    plan: ComparePlan, video: bool | None = None, progress: bool = False
+    plan: ComparePlan, video: bool | None = None, progress: bool = False, verbose: bool = False
 ) -> CompareResult:
     """Run both experiments and write the comparison directory.
 
@@ -208,14 +208,17 @@ def run_comparison(
         plan: from :func:`plan_comparison`.
         video: override both configs' ``output.video``.
         progress: tqdm bars on stderr.
+        verbose: one-line messages of slow steps on stderr (see ``run_experiment``).
 
     Returns:
         CompareResult; a divergence does not raise (it is in ``comparison.json``).
     """
     name_a, name_b = plan.run_names
     with RunDirectory(plan.out_dir) as tmp:
-        run_a = run_experiment(plan.cfg_a, out_dir=tmp / name_a, video=video, progress=progress)
-        run_b = run_experiment(plan.cfg_b, out_dir=tmp / name_b, video=video, progress=progress)
+        run_a, run_b = (
+            run_experiment(cfg, out_dir=tmp / name, video=video, progress=progress, verbose=verbose)
+            for cfg, name in ((plan.cfg_a, name_a), (plan.cfg_b, name_b))
+        )
         # The checks read what a user reads: the two metrics.json files as written.
         metrics_a = json.loads((tmp / name_a / "metrics.json").read_text())
         metrics_b = json.loads((tmp / name_b / "metrics.json").read_text())

@@ -114,6 +114,7 @@ _ENTRIES: dict[str, str] = {
     "centipede": "biosim.systems.centipede.system:SYSTEM",
     "quadruped": "biosim.systems.quadruped.system:SYSTEM",
     "exoskeleton": "biosim.systems.exoskeleton.system:SYSTEM",
+    "child": "biosim.systems.child.system:SYSTEM",
 }
 
 

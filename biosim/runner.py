@@ -213,6 +213,7 @@ def run_experiment(
     video: bool | None = None,
     progress: bool = False,
     write: bool = True,
+    verbose: bool = False,
 ) -> RunResult:
     """Simulate ``cfg`` and write its run directory.
 
@@ -221,8 +222,10 @@ def run_experiment(
         out_dir: run directory to create (must not exist); default
             ``<output.dir>/<config stem>-<timestamp>``.
         video: override ``cfg.output.video``.
-        progress: tqdm bar on stderr.
+        progress: tqdm bars on stderr (the physics loop, the video frames).
         write: ``False`` returns the data without writing anything (tests, sweeps).
+        verbose: one-line messages on stderr of slow steps ("rendering N frames…"),
+            tty or not (the CLI's default; ``--quiet`` turns them off).
 
     Returns:
         RunResult. A divergence does not raise: it is in ``RunResult.diverged`` and in
@@ -255,7 +258,7 @@ def run_experiment(
     final, created = claim_run_dir(final, key, value, unique=not explicit)
     try:
         result = _simulate_and_write(
-            cfg, entry, xml, model, data, controller, final, want_video, progress, t_start
+            cfg, entry, xml, model, data, controller, final, want_video, progress, t_start, verbose
         )
     except BaseException:  # Ctrl-C and SIGTERM too: give the claim back
         release_run_dir(final, created)
@@ -274,6 +277,7 @@ def _simulate_and_write(
     want_video: bool | None,
     progress: bool,
     t_start: float | None = None,
+    verbose: bool = False,
 ) -> RunResult:
     """The run proper: record, derive, metrics; write the claimed ``final`` unless ``None``."""
     t_start = _time.perf_counter() if t_start is None else t_start
@@ -313,12 +317,23 @@ def _simulate_and_write(
         want_video = cfg.output.video if want_video is None else want_video
         n_frames = 0
         if want_video:
-            from biosim.core.render import render_frames, write_video
+            from biosim.core.render import frame_indices, render_frames, write_video
 
             cam = cfg.output.camera or entry.camera
             o = cfg.output
+            if verbose:
+                n = len(frame_indices(arrays["time"], o.fps, o.playback_speed))
+                print(f"rendering {n} frames…", file=sys.stderr, flush=True)
             frames = render_frames(
-                model, arrays, cam, o.width, o.height, o.fps, o.playback_speed, o.shadows
+                model,
+                arrays,
+                cam,
+                o.width,
+                o.height,
+                o.fps,
+                o.playback_speed,
+                o.shadows,
+                progress=progress,
             )
             n_frames = write_video(tmp / "video.mp4", frames, o.fps)
         wall = _time.perf_counter() - t_start

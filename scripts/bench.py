@@ -11,6 +11,7 @@ Usage::
 
     python scripts/bench.py                     # every config, durations capped at 5 s
     python scripts/bench.py configs/link_*.yaml --max-duration 2
+    python scripts/bench.py --sweep             # a 16-case sweep: 1 worker vs all, Ray vs local
 """
 
 from __future__ import annotations
@@ -87,13 +88,96 @@ def bench_config(path: str, max_duration: float, repeats: int) -> dict:
     }
 
 
+def bench_sweep(config: str, duration: float, out_root: Path) -> dict:
+    """The same 16-case sweep (4 stiffnesses x 4 release angles of ``config``) with 1 worker
+    and with all cores (local process pool), and with all cores on a local Ray instance."""
+    import shutil
+    import tempfile
+
+    import yaml
+
+    from biosim.sweep import plan_sweep, run_sweep
+
+    tmp = Path(tempfile.mkdtemp(prefix="bench-sweep-", dir=out_root))
+    spec = {
+        "base": str(Path(config).resolve()),
+        "set": {"sim.duration_s": duration},
+        "grid": {
+            "params.stiffness_n_per_m": [1.0e4, 2.0e4, 4.0e4, 8.0e4],
+            "initial.hinge_angle_deg": [20.0, 40.0, 60.0, 80.0],
+        },
+    }
+    (tmp / "sweep.yaml").write_text(yaml.safe_dump(spec))
+    n_cpu = os.cpu_count() or 1
+
+    def timed(name: str, **kw: object) -> float:
+        plan = plan_sweep(tmp / "sweep.yaml", out_dir=tmp / name)
+        t0 = time.perf_counter()
+        res = run_sweep(plan, **kw)
+        wall = time.perf_counter() - t0
+        if not res.all_ok:
+            raise SystemExit(f"bench sweep {name}: not every case ok")
+        print(f"  sweep {name}: {len(plan.cases)} cases in {wall:.2f} s", file=sys.stderr)
+        return wall
+
+    out: dict = {"config": config, "cases": 16, "duration_s": duration, "cpu_count": n_cpu}
+    try:
+        out["in_process_1_s"] = timed("inproc", workers=1, in_process=True)
+        out["pool_1_worker_s"] = timed("pool1", workers=1, in_process=False)
+        out["pool_all_workers_s"] = timed("poolN", workers=n_cpu)
+        out["speedup_all_vs_1"] = out["pool_1_worker_s"] / out["pool_all_workers_s"]
+        out["speedup_all_vs_in_process"] = out["in_process_1_s"] / out["pool_all_workers_s"]
+        try:
+            import ray
+        except ImportError:
+            out["ray"] = "not installed"
+        else:
+            t0 = time.perf_counter()
+            ray.init(num_cpus=n_cpu, include_dashboard=False, log_to_driver=False)
+            out["ray_init_s"] = time.perf_counter() - t0
+            try:
+                out["ray_all_workers_s"] = timed("ray", workers=n_cpu, backend="ray")
+            finally:
+                ray.shutdown()
+            out["ray_overhead_per_case_s"] = (
+                out["ray_all_workers_s"] - out["pool_all_workers_s"]
+            ) / 16
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("configs", nargs="*", help="config files (default: configs/*.yaml)")
     ap.add_argument("--max-duration", type=float, default=5.0, help="cap each run (s)")
     ap.add_argument("--repeats", type=int, default=2, help="best of N")
     ap.add_argument("--out", type=Path, default=Path("bench_results/bench.json"))
+    ap.add_argument("--sweep", action="store_true", help="benchmark a 16-case sweep instead")
+    ap.add_argument("--sweep-config", default="configs/link_swing.yaml")
+    ap.add_argument("--sweep-duration", type=float, default=5.0, help="sim time per case (s)")
     args = ap.parse_args(argv)
+    if args.sweep:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        r = bench_sweep(args.sweep_config, args.sweep_duration, args.out.parent)
+        print(
+            f"16-case sweep of {r['config']} ({r['duration_s']:g} s each), {r['cpu_count']} cores:"
+        )
+        print(f"  1 worker, in-process      {r['in_process_1_s']:8.2f} s")
+        print(f"  1 worker, process pool    {r['pool_1_worker_s']:8.2f} s")
+        print(f"  {r['cpu_count']} workers, process pool   {r['pool_all_workers_s']:8.2f} s")
+        print(f"  speed-up (pool 1 -> all)  {r['speedup_all_vs_1']:8.2f} x")
+        print(f"  speed-up (in-process -> all) {r['speedup_all_vs_in_process']:5.2f} x")
+        if "ray_all_workers_s" in r:
+            print(
+                f"  ray, {r['cpu_count']} workers (local)   {r['ray_all_workers_s']:8.2f} s "
+                f"(+ ray.init {r['ray_init_s']:.2f} s)"
+            )
+            print(f"  ray overhead per case     {r['ray_overhead_per_case_s']:+8.3f} s")
+        path = args.out.with_name("bench_sweep.json")
+        path.write_text(json.dumps(r, indent=2) + "\n")
+        print(f"wrote {path}", file=sys.stderr)
+        return 0
     paths = args.configs or sorted(glob.glob("configs/*.yaml"))
     rows = []
     for p in paths:

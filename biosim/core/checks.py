@@ -86,6 +86,10 @@ class PaperCheck:
                 exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
             )
             return self.not_evaluated(f"not applicable: {why}")
+        if math.isnan(sim):
+            # The quantity exists but the run cannot give it (e.g. no full oscillation in a
+            # short run): not applicable, rather than a failed gate.
+            return self.not_evaluated("not applicable: the run gives no value (NaN)")
         return self._row(ref, sim, _passes(self, sim, ref), "")
 
     def not_evaluated(self, note: str) -> dict[str, Any]:
@@ -294,7 +298,8 @@ def evaluate_comparison_checks(
 def format_table(
     rows: Sequence[dict[str, Any]], empty: str = "paper checks: none apply to this configuration"
 ) -> str:
-    """The check rows as a fixed-width text table (``empty`` when there are none)."""
+    """The check rows as a fixed-width text table (``empty`` when there are none), and under
+    it the one-line summary of :func:`summary_line`."""
     if not rows:
         return empty
     head = ("check", "source", "kind", "paper", "simulated", "unit", "tol", "result")
@@ -327,4 +332,36 @@ def format_table(
         for row in (head, *body)
     ]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+    return "\n".join([*lines, summary_line(rows)])
+
+
+#: What the verdict ``off`` means, printed under every check table.
+OFF_LEGEND = "off = a report outside its tolerance; reports are shown, never tuned"
+
+
+def summary_line(rows: Sequence[dict[str, Any]]) -> str:
+    """``gates: P passed, F failed; reports: M matched, O off (legend)``; checks that were not
+    evaluated (``n/a``) are counted as such where there are any."""
+    counts = {
+        kind: {
+            "ok": sum(r["kind"] == kind and r["passed"] for r in rows),
+            "bad": sum(
+                r["kind"] == kind and not r["passed"] and r.get("evaluated") is not False
+                for r in rows
+            ),
+            "na": sum(r["kind"] == kind and r.get("evaluated") is False for r in rows),
+        }
+        for kind in ("gate", "report")
+    }
+    g, r = counts["gate"], counts["report"]
+    gates = f"gates: {g['ok']} passed, {g['bad']} failed"
+    reports = f"reports: {r['ok']} matched, {r['bad']} off"
+    gates += f", {g['na']} not evaluated" if g["na"] else ""
+    reports += f", {r['na']} not evaluated" if r["na"] else ""
+    return f"{gates}; {reports} ({OFF_LEGEND})"
+
+
+def failed_gates(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Names of the gates that did not pass (failed, or not evaluated): why ``--strict``
+    exits 1."""
+    return [r["name"] for r in rows if r["kind"] == "gate" and not r["passed"]]

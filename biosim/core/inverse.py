@@ -216,8 +216,9 @@ def finite_difference_motion(
         ``(dq/dt (nv,), dqvel/dt (nv,))``, using ``mj_differentiatePos`` for qpos so free and
         ball joints are handled on their manifold.
     """
-    qa, va, _ = reference.prescribed_state(model, t - h)
-    qb, vb, _ = reference.prescribed_state(model, t + h)
+    # Copies: a reference may return views of buffers it reuses (JointTrajectoryMotion does).
+    qa, va = (np.array(x) for x in reference.prescribed_state(model, t - h)[:2])
+    qb, vb = (np.array(x) for x in reference.prescribed_state(model, t + h)[:2])
     dq = np.zeros(model.nv)
     mujoco.mj_differentiatePos(model, dq, 2 * h, qa, qb)
     return dq, (vb - va) / (2 * h)

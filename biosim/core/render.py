@@ -6,11 +6,13 @@ physics, and any camera can be re-rendered later from ``timeseries.npz``.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import mujoco
 import numpy as np
+from tqdm import tqdm
 
 from biosim.core.record import replay
 from biosim.core.schema import CameraConfig
@@ -78,19 +80,33 @@ def render_frames(
     playback_speed: float = 1.0,
     shadows: bool = True,
     scene_option: mujoco.MjvOption | None = None,
+    progress: bool = False,
 ) -> Iterator[np.ndarray]:
-    """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``."""
+    """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``.
+
+    ``progress`` shows a tqdm bar of the frames on stderr (as the physics loop's).
+    """
     # The offscreen buffer is a visual setting: enlarging it changes no physics.
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
     data = mujoco.MjData(model)
     camera = make_camera(model, cam)
-    with mujoco.Renderer(model, height=height, width=width) as renderer:
-        for i in frame_indices(arrays["time"], fps, playback_speed):
+    indices = frame_indices(arrays["time"], fps, playback_speed)
+    bar = tqdm(
+        total=len(indices),
+        disable=not progress,
+        unit="frame",
+        file=sys.stderr,
+        mininterval=0.5,
+        leave=False,
+    )
+    with bar, mujoco.Renderer(model, height=height, width=width) as renderer:
+        for i in indices:
             replay(model, arrays, int(i), data)
             renderer.update_scene(data, camera=camera, scene_option=scene_option)
             renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
             yield renderer.render().copy()
+            bar.update()
 
 
 def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:

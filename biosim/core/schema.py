@@ -17,6 +17,7 @@ import functools
 import hashlib
 import math
 import re
+import types
 import typing
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal, TypeVar
@@ -368,20 +369,169 @@ def _to_config_error(
     if err["type"] == "value_error":
         # __post_init__ messages name their own fields: report the first one they mention.
         text = msg.removeprefix("Value error, ")
-        m = re.match(r"([a-z_]+(?:\.[a-z_0-9]+)*)=(\S+) (.*)", text)
+        m = re.match(r"([a-z_]+(?:\.[a-z_0-9]+)*)=(\S+?):? (.*)", text)
         if m:
             field_key = m.group(1)
             if not field_key.startswith(key + ".") and key:
                 field_key = f"{key}.{field_key.split('.')[-1]}"
-            return ConfigError(field_key, parse_yaml(m.group(2)), m.group(3))
-        return ConfigError(path, err["input"], text)
+            return ConfigError(field_key, parse_yaml(m.group(2)), _plain_rule(m.group(3)))
+        return ConfigError(path, err["input"], _plain_rule(text))
     if err["type"] == "missing":
+        if loc and loc[-1].isdigit():  # a tuple given too few items: name the list
+            parent = path.rsplit(".", 1)[0]
+            return ConfigError(parent, err["input"], _list_words(_hint_at(cls, loc[:-1])))
         return ConfigError(path, None, "a value (this key is required)")
-    value = err["input"]
-    expected = msg.removeprefix("Input should be ")
-    if expected.startswith(("greater", "less")):
-        expected = "a value " + expected
-    return ConfigError(path, value, expected[0].lower() + expected[1:])
+    return ConfigError(path, err["input"], _plain_expected(err, _hint_at(cls, loc)))
+
+
+#: pydantic error types -> what was expected, in plain words.
+_TYPE_WORDS = {
+    "float_type": "a number",
+    "float_parsing": "a number",
+    "int_type": "an integer",
+    "int_parsing": "an integer",
+    "int_from_float": "an integer",
+    "bool_type": "true or false",
+    "bool_parsing": "true or false",
+    "string_type": "text",
+    "finite_number": "a finite number",
+}
+_BOUND_TYPES = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+_OPERATOR_WORDS = ((">=", "at least"), ("<=", "at most"), (">", "greater than"), ("<", "less than"))
+
+
+def _plain_expected(err: Mapping[str, Any], hint: Any) -> str:
+    """What a field expected, in plain words, from a pydantic error (``gt=0`` ->
+    "a positive number", ``ge=1e-6, le=1e4`` -> "a number from 1e-06 to 10000", a strict
+    bool -> "true or false"), using the field's annotation ``hint`` where known."""
+    kind, ctx = err["type"], err.get("ctx") or {}
+    if kind in _TYPE_WORDS:
+        return _TYPE_WORDS[kind]
+    if kind in _BOUND_TYPES:
+        base, bounds = _constraints(hint)
+        if not bounds:
+            bounds = {k: v for k, v in ctx.items() if k in ("gt", "ge", "lt", "le")}
+        value = err.get("input")
+        integer = base is int or (
+            base is None and isinstance(value, int) and not isinstance(value, bool)
+        )
+        return _range_words(bounds, integer)
+    if kind in ("dataclass_type", "dict_type", "model_type"):
+        name = ctx.get("class_name")
+        return f"a mapping of {name} fields" if name else "a mapping of keys to values"
+    if kind in ("tuple_type", "list_type", "too_short", "too_long"):
+        return _list_words(hint, ctx)
+    expected = str(err["msg"]).removeprefix("Input should be ")
+    if expected.startswith("a valid "):  # "a valid dictionary" -> "a dictionary"
+        rest = expected.removeprefix("a valid ")
+        expected = ("an " if rest[:1] in tuple("aeiou") else "a ") + rest
+    return expected[0].lower() + expected[1:] if expected else "a valid value"
+
+
+def _plain_rule(text: str) -> str:
+    """A ``__post_init__`` rule as what was expected: "must be >= x" -> "at least x"."""
+    text = text.removeprefix("must be ").removeprefix("should be ")
+    for op, words in _OPERATOR_WORDS:
+        if text.startswith(op + " "):
+            return words + text[len(op) :]
+    return text
+
+
+def _fmt_bound(v: float) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def _range_words(bounds: Mapping[str, float], integer: bool) -> str:
+    """``{"ge": 1, "le": 240}`` -> "an integer from 1 to 240"; ``{"gt": 0}`` -> "a positive
+    number"; ``{"ge": 0.5}`` -> "a number of at least 0.5"."""
+    noun = "integer" if integer else "number"
+    lo = next(((k, bounds[k]) for k in ("gt", "ge") if k in bounds), None)
+    hi = next(((k, bounds[k]) for k in ("lt", "le") if k in bounds), None)
+    if lo is not None and hi is not None and lo[0] == "ge" and hi[0] == "le":
+        article = "an" if integer else "a"
+        return f"{article} {noun} from {_fmt_bound(lo[1])} to {_fmt_bound(hi[1])}"
+    head, parts = ("an integer" if integer else "a number"), []
+    if lo is not None:
+        if lo[1] == 0:
+            head = f"a positive {noun}" if lo[0] == "gt" else f"zero or a positive {noun}"
+        else:
+            words = "greater than" if lo[0] == "gt" else "of at least"
+            parts.append(f"{words} {_fmt_bound(lo[1])}")
+    if hi is not None:
+        words = "less than" if hi[0] == "lt" else "of at most"
+        parts.append(f"{words} {_fmt_bound(hi[1])}")
+    return " ".join([head, " and ".join(parts)]) if parts else head
+
+
+def _list_words(hint: Any, ctx: Mapping[str, Any] | None = None) -> str:
+    """A fixed-length tuple field's "a list of 3 items"; else what ``ctx`` says."""
+    ctx = ctx or {}
+    args = typing.get_args(_unwrap(hint)) if hint is not None else ()
+    if args and Ellipsis not in args:
+        return f"a list of {len(args)} items"
+    if "max_length" in ctx:
+        return f"a list of at most {ctx['max_length']} items"
+    if "min_length" in ctx:
+        return f"a list of at least {ctx['min_length']} items"
+    return "a list"
+
+
+def _unwrap(hint: Any) -> Any:
+    """``hint`` without ``Annotated`` and without ``| None``."""
+    while True:
+        if typing.get_origin(hint) is Annotated:
+            hint = typing.get_args(hint)[0]
+        elif typing.get_origin(hint) in (typing.Union, types.UnionType):
+            args = [a for a in typing.get_args(hint) if a is not type(None)]
+            if len(args) != 1:
+                return hint
+            hint = args[0]
+        else:
+            return hint
+
+
+def _constraints(hint: Any) -> tuple[type | None, dict[str, float]]:
+    """The base type (``int``/``float``) and the ``gt/ge/lt/le`` bounds of an annotation."""
+    bounds: dict[str, float] = {}
+    base: type | None = None
+    stack = [hint] if hint is not None else []
+    while stack:
+        t = stack.pop()
+        if typing.get_origin(t) is Annotated:
+            inner, *meta = typing.get_args(t)
+            stack.append(inner)
+            for m in meta:
+                for c in (*getattr(m, "metadata", ()), m):
+                    for k in ("gt", "ge", "lt", "le"):
+                        v = getattr(c, k, None)
+                        if isinstance(v, int | float) and not isinstance(v, bool):
+                            bounds.setdefault(k, v)
+        elif typing.get_origin(t) in (typing.Union, types.UnionType):
+            stack.extend(a for a in typing.get_args(t) if a is not type(None))
+        elif t in (int, float) and base is None:
+            base = t
+    return base, bounds
+
+
+def _hint_at(cls: type, loc: list[str]) -> Any:
+    """The annotation (``Annotated`` metadata kept) of the value at ``loc`` inside ``cls``:
+    dataclass fields by name, tuple items by index; ``None`` where it cannot be resolved."""
+    hint: Any = cls
+    for part in loc:
+        base = _unwrap(hint)
+        if isinstance(base, type) and dataclasses.is_dataclass(base):
+            try:
+                hint = typing.get_type_hints(base, include_extras=True).get(part)
+            except Exception:  # noqa: BLE001 - an unresolvable annotation: no words from it
+                return None
+        elif part.isdigit() and typing.get_origin(base) is tuple:
+            args = [a for a in typing.get_args(base) if a is not Ellipsis]
+            hint = args[min(int(part), len(args) - 1)] if args else None
+        else:
+            return None
+        if hint is None:
+            return None
+    return hint
 
 
 def _field_type(cls: type, name: str) -> type | None:

@@ -145,7 +145,7 @@ def test_run_directories_carry_grf_cop_and_stance() -> None:
 
     cfg = load_config("configs/quadruped_bound.yaml", ["sim.duration_s=1.0"])
     run = run_experiment(cfg, write=False).run
-    for leg in ("back", "front", "trunk"):
+    for leg in ("back", "front", "body"):
         assert run.signal(f"grf_{leg}_n").shape == (len(run.time), 3)
         assert set(np.unique(run.signal(f"stance_{leg}"))) <= {0.0, 1.0}
     legs_n = run.signal("grf_normal_back_n") + run.signal("grf_normal_front_n")

@@ -253,3 +253,42 @@ def test_actuator_solution_counts_applied_cartesian_forces() -> None:
     fwd.ctrl[:] = u
     mujoco.mj_forward(model, fwd)
     np.testing.assert_allclose(fwd.qacc, 0.0, atol=1e-9)
+
+
+def test_prescribed_run_dir_rederives_from_its_own_files(tmp_path) -> None:
+    """A prescribed run's model.xml + timeseries.npz (with qacc) give back every derived array."""
+    from biosim.config import load_config
+    from biosim.runner import run_experiment
+
+    cfg = load_config("configs/link_prescribed.yaml", ["sim.duration_s=0.3"])
+    out = tmp_path / "run"
+    run_experiment(cfg, out_dir=out, video=False)
+    model = mujoco.MjModel.from_xml_path(str(out / "model.xml"))
+    saved = dict(np.load(out / "timeseries.npz"))
+    assert "qacc" in saved
+    raw = {k: saved[k] for k in ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied", "qacc")}
+    again = derive(model, raw, {})
+    for key in ("actuator_force", "qfrc_inverse", "qfrc_residual", "joint_reaction_world"):
+        np.testing.assert_array_equal(again[key], saved[key])
+
+
+def test_finite_differences_of_a_buffer_reusing_reference() -> None:
+    """JointTrajectoryMotion reuses its arrays; the consistency check must still see motion."""
+    from biosim.common.gait import GaitTable, GaitTrajectory
+
+    table = GaitTable.from_csv_text(
+        "phase,percent,hip,knee\nA,0,20,5\nB,30,0,5\nC,60,-15,40\nD,80,10,55\n",
+        name="t",
+        source="test data",
+    )
+    model = mujoco.MjModel.from_xml_string(CHAIN)
+    data = mujoco.MjData(model)
+    motion = inverse.JointTrajectoryMotion(
+        model, ["hip", "knee"], GaitTrajectory(table, 1.0).evaluate
+    )
+    motion.reset(model, data, np.random.default_rng(0))
+    dq, dv = inverse.finite_difference_motion(motion, model, 0.4)
+    _, v, a = (np.array(x) for x in motion.prescribed_state(model, 0.4))
+    assert np.abs(v).max() > 0.1
+    np.testing.assert_allclose(dq, v, rtol=1e-6)
+    np.testing.assert_allclose(dv, a, rtol=1e-5)

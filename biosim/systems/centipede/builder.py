@@ -46,6 +46,7 @@ _TENDON_WIDTH_MM = 0.012
 _SEGMENT_RGBA = [0.78, 0.55, 0.25, 1.0]
 _INPUT_RGBA = [0.9, 0.15, 0.15, 1.0]
 _PASSIVE_RGBA = [0.35, 0.55, 0.85, 0.8]
+_HIDDEN_GROUP = 3  # tendon group MuJoCo does not draw by default (draw_passive_tendons off)
 _ELEMENT_REST_MM = 1.0  # element tendon rest length; the dynamics depend on elongation only
 
 
@@ -179,6 +180,8 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
             width=_TENDON_WIDTH_MM * (2.0 if is_input else 1.0),
             rgba=_INPUT_RGBA if is_input else _PASSIVE_RGBA,
         )
+        if not (is_input or p.draw_passive_tendons):
+            t.group = _HIDDEN_GROUP
         t.info = f"centipede.builder: muscle {m.name} ({m.proximal} -> {m.distal}, K_{m.letter})"
         t.wrap_site(names.origin_site(m.name))
         t.wrap_site(names.insertion_site(m.name))

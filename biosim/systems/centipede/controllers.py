@@ -80,6 +80,12 @@ class GaitConfig:
         ik_max_iterations: cap per control tick.
         ik_damping_mm: mu of the damped pseudo-inverse J^T (J J^T + mu^2 I)^-1.
         fd_step_s: step h of the finite differences of the references ([centipede] Table 2: dt).
+        timing: when the reference reaches each loop point [C] (the paper gives no timing).
+            ``uniform``: point k at k cycle / 9. ``pull_feasible``: the 9 intervals are chosen
+            to minimise the pushing the reference would need (the mean square of the negative
+            part of its feed-forward tensions, :func:`pull_feasible_knots`): pull-only muscles
+            cannot return the over-damped limb fast, so the release strokes get more time.
+            ``auto`` (default): ``pull_feasible`` when the inputs only pull, else ``uniform``.
         force: the section 5.2 force law.
     """
 
@@ -89,9 +95,12 @@ class GaitConfig:
     ik_max_iterations: bounded_int(1, 10_000) = 50
     ik_damping_mm: bounded(0.0, 1e3) = 1e-3
     fd_step_s: FdStep = 0.01
+    timing: Str = "auto"
     force: ForceLawConfig = ForceLawConfig()
 
     def __post_init__(self) -> None:
+        if self.timing not in GAIT_TIMINGS:
+            raise ValueError(f"controller.timing={self.timing!r} one of {', '.join(GAIT_TIMINGS)}")
         # A file name in data/, not a path: the loop points are package data.
         name = self.points_file
         if "/" in name or "\\" in name or not (DATA / name).is_file():
@@ -137,6 +146,10 @@ class InputStepConfig:
 
 
 DATA = Path(__file__).parent / "data"
+GAIT_TIMINGS = ("auto", "uniform", "pull_feasible")
+#: pull_feasible timing: samples of the cycle and optimiser iterations [C] (about 2 s).
+_TIMING_SAMPLES = 100
+_TIMING_MAX_ITER = 60
 #: Cylinder radius r of the input muscles in I = r^2 m [C], mm.
 MUSCLE_RADIUS_MM = 0.05
 _LENGTH_NEWTON_TOL_MM = 1e-12
@@ -162,10 +175,16 @@ class GaitReference:
     (with the passive-manifold posture) gives (phi0, phi1); a periodic cubic spline of those
     and the distal joints at H (phi0, phi1) give a pose whose Eq. 3 tip is the reference.
     The reference passes through every point (to the IK tolerance) and is always reachable.
+    ``knots`` (n,) are the times of the points in [0, cycle_s) (default k cycle / n).
     """
 
     def __init__(
-        self, points: np.ndarray, cycle_s: float, links: tuple[float, ...], H: np.ndarray
+        self,
+        points: np.ndarray,
+        cycle_s: float,
+        links: tuple[float, ...],
+        H: np.ndarray,
+        knots: np.ndarray | None = None,
     ) -> None:
         self.points = points
         self.cycle_s = cycle_s
@@ -177,8 +196,16 @@ class GaitReference:
         for p in points:
             phi = kinematics.solve_ik(p, phi, links, posture=self.posture).phi
             proximal.append(phi[:2])
-        knots = np.arange(n + 1) * cycle_s / n
-        self._spline = CubicSpline(knots, np.vstack([proximal, proximal[:1]]), bc_type="periodic")
+        self.proximal = np.array(proximal)
+        self.retime(np.arange(n) * cycle_s / n if knots is None else knots)
+
+    def retime(self, knots: np.ndarray) -> None:
+        """Pass point k at time knots[k] (increasing, knots[0] = 0, knots[-1] < cycle_s)."""
+        self.knots = np.asarray(knots, dtype=float)
+        t = np.r_[self.knots, self.cycle_s]
+        self._spline = CubicSpline(
+            t, np.vstack([self.proximal, self.proximal[:1]]), bc_type="periodic"
+        )
 
     def posture(self, phi: np.ndarray) -> np.ndarray:
         """The passive-manifold pose with phi's proximal angles: (phi0, phi1, H (phi0, phi1))."""
@@ -192,6 +219,61 @@ class GaitReference:
 
     def __call__(self, t: float) -> np.ndarray:
         return kinematics.forward(self.pose(t), self.links)
+
+
+def reference_tensions(
+    model: mujoco.MjModel, ref: GaitReference, muscle_mass_g: float, n: int
+) -> np.ndarray:
+    """(n, 2) feed-forward input tensions the reference needs over one cycle (signed).
+
+    f_model (``mj_inverse`` of the reference pose, rate and acceleration, solved on the
+    phi0, phi1 rows) - m l''_ref, with l'' = J q'' (the J' q' term is dropped): the Sec. 5.2
+    law without feedback, evaluated on the spline's exact derivatives.
+    """
+    d = mujoco.MjData(model)
+    tendons = [model.tendon(t).id for t in names.INPUTS]
+    J = np.zeros((model.ntendon, model.nv))
+    lift = np.vstack([np.eye(2), ref.H])
+    ts = np.arange(n) * ref.cycle_s / n
+    q, v, a = (ref._spline(ts, k) @ lift.T for k in range(3))
+    out = np.empty((n, 2))
+    for k in range(n):
+        d.qpos[:], d.qvel[:], d.qacc[:] = q[k], v[k], a[k]
+        mujoco.mj_inverse(model, d)
+        mujoco.mju_sparse2dense(
+            J, d.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+        )
+        moment = -J[tendons, :2].T
+        out[k] = np.linalg.solve(moment, d.qfrc_inverse[:2]) - muscle_mass_g * (J[tendons] @ a[k])
+    return out
+
+
+def push_demand(tensions: np.ndarray) -> float:
+    """Mean square of the negative part of the tensions ((g mm/s^2)^2): 0 = pull-feasible."""
+    return float(np.mean(np.minimum(tensions, 0.0) ** 2))
+
+
+def pull_feasible_knots(model: mujoco.MjModel, ref: GaitReference, muscle_mass_g: float) -> None:
+    """Retime ``ref`` so that its feed-forward tensions push as little as possible [C].
+
+    The 9 intervals (positive, summing to the cycle: softmax of 9 free numbers) minimise
+    :func:`push_demand` of :func:`reference_tensions` (L-BFGS-B from uniform timing). The path
+    is unchanged; only when the reference passes each point.
+    """
+    from scipy.optimize import minimize
+
+    cycle, n = ref.cycle_s, len(ref.proximal)
+
+    def knots(z: np.ndarray) -> np.ndarray:
+        w = np.exp(z - z.max())
+        return np.r_[0.0, np.cumsum(w / w.sum() * cycle)[:-1]]
+
+    def cost(z: np.ndarray) -> float:
+        ref.retime(knots(z))
+        return push_demand(reference_tensions(model, ref, muscle_mass_g, _TIMING_SAMPLES))
+
+    best = minimize(cost, np.zeros(n), method="L-BFGS-B", options={"maxiter": _TIMING_MAX_ITER})
+    ref.retime(knots(best.x) if best.fun <= cost(np.zeros(n)) else knots(np.zeros(n)))
 
 
 class _InputForceLaw:
@@ -261,6 +343,9 @@ class GaitTracker:
         self.law = _InputForceLaw(cfg.force, params, model)
         self.H = statics.distal_coupling(model)
         self.ref = GaitReference(self.points, cfg.cycle_s, self.links, self.H)
+        pull_only = bool((model.actuator_ctrlrange[:, 0] >= 0.0).all())
+        if cfg.timing == "pull_feasible" or (cfg.timing == "auto" and pull_only):
+            pull_feasible_knots(model, self.ref, cfg.force.muscle_mass_g)
         lev_a, lev_b = muscles.muscle("lev.tr.a"), muscles.muscle("lev.tr.b")
         theta_rest = math.acos(float(lev_a.unit @ lev_b.unit))
         self._fork_rest = kinematics.fork_rest(lev_a.length_mm, lev_b.length_mm, theta_rest, 0.0)

@@ -8,6 +8,9 @@ The appendix muscle tables are data files, loaded by :mod:`biosim.systems.centip
 
 from __future__ import annotations
 
+from typing import ClassVar
+
+from biosim.core.randomize import PerturbationScale
 from biosim.core.schema import Bool, bounded, params_dataclass
 
 SEGMENT_KEYS = ("coxa", "prefemur", "femur", "tibia", "tarsus")
@@ -50,6 +53,9 @@ class CentipedeParams:
             force law (its spring-damper element and f = m l'' act both ways), README
             "Pull-only".
         segment_radius_mm: drawn radius of the links (display only).
+        draw_passive_tendons: draw the 43 passive muscles (display only). Off puts them in
+            tendon group 3, which MuJoCo does not draw by default, so the video shows the
+            two input muscles (red) alone; the physics is unchanged.
     """
 
     l1_mm: Length = 1.1418
@@ -81,6 +87,7 @@ class CentipedeParams:
     max_tension: bounded(1e-6, 1e12) = 600.0
     inputs_push: Bool = False
     segment_radius_mm: bounded(1e-4, 10.0) = 0.06
+    draw_passive_tendons: Bool = True
 
     @property
     def links_mm(self) -> tuple[float, float, float, float]:
@@ -127,6 +134,8 @@ class CentipedeInitialState:
         phi_rate_rad_per_s: their rates.
         element_elongation_mm: l(0) of every isolated element ([centipede] Table 2: W = 2 mm).
         element_rate_from_lambda: l'(0) = lambda_i l(0), the paper's l(t) = W e^(lambda t).
+        perturbation_scale: seeded normal perturbation of the fields in ``perturbation_sd``
+            (standard deviations at scale 1); 0 = off (README "Randomisation").
     """
 
     phi_rad: tuple[Angle, Angle, Angle, Angle, Angle] = (
@@ -145,3 +154,10 @@ class CentipedeInitialState:
     )
     element_elongation_mm: bounded(-100.0, 100.0) = 2.0
     element_rate_from_lambda: Bool = True
+    perturbation_scale: PerturbationScale = 0.0
+
+    perturbation_sd: ClassVar[dict[str, float]] = {
+        "phi_rad": 0.005,
+        "phi_rate_rad_per_s": 0.05,
+        "element_elongation_mm": 0.05,
+    }

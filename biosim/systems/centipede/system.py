@@ -12,6 +12,7 @@ import numpy as np
 from biosim.core.checks import PaperCheck
 from biosim.core.controller import NoGains, make_zero_controller
 from biosim.core.plots import Panel, XYView, time_series_png, xy_path_png
+from biosim.core.randomize import perturbed
 from biosim.core.record import RunData, write_json
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.errors import ConfigError
@@ -21,11 +22,14 @@ from biosim.systems.centipede.builder import VARIANTS, build
 from biosim.systems.centipede.controllers import GaitConfig, InputLengthsConfig, InputStepConfig
 from biosim.systems.centipede.params import SEGMENT_KEYS, CentipedeInitialState, CentipedeParams
 
-#: Gait tracking: RMS tip error over the cycles after the first, as a fraction of the limb
-#: length l1+...+l4 = 4.531 mm ([C]; [centipede] Fig. 14 shows the loop tracked).
-GAIT_RMS_FRACTION = 0.05
-#: Every one of the 9 loop points is passed within this fraction of the limb length.
-GAIT_POINT_FRACTION = 0.10
+#: Gait tracking is gated against a tip parked (motionless) at the loop's centroid, computed
+#: from the run's own reference ([C]; [centipede] Fig. 14 shows the loop tracked): the RMS
+#: tip error after the first cycle at most this fraction of the parked tip's RMS error (the
+#: RMS distance of the reference from its centroid) ...
+GAIT_RMS_TO_PARKED = 0.3
+#: ... and the worst error at the 9 loop points (when the reference passes them, last cycle)
+#: at most this fraction of the parked tip's worst point (the farthest point from the centroid).
+GAIT_POINT_TO_PARKED = 0.5
 #: A joint "moves" when its peak-to-peak angle over the run exceeds this (rad): 0.06 deg.
 JOINT_MOVES_RAD = 1e-3
 #: Critically damped element: l(0.1 s) within 1 % of W e^(0.1 lambda) (derived, [C]).
@@ -47,6 +51,7 @@ def initialize(
     rng: np.random.Generator,
 ) -> None:
     """Joint angles and rates (limb) or W and lambda_i W of every element (elements)."""
+    initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     if variant == "elements":
         for seg in SEGMENT_KEYS:
             j = model.joint(names.element_slide(seg))
@@ -89,22 +94,56 @@ def _is_gait(run: RunData) -> bool:
     return run.config.controller_name == "gait_tracking"
 
 
-def gait_errors(run: RunData) -> dict[str, Any]:
-    """Tip tracking after the first cycle: RMS error and the closest pass of each loop point."""
-    cycle = run.config.controller.cycle_s
-    tip, ref, t = run.signal("tip_mm"), run.signal("tip_ref_mm"), run.time
+def loop_errors(
+    t: np.ndarray, tip: np.ndarray, ref: np.ndarray, points: np.ndarray, cycle: float
+) -> dict[str, Any]:
+    """Tip tracking of a loop after the first cycle, and the same for a tip parked at the centre.
+
+    Args:
+        t, tip, ref: sample times (s), tip and reference (n, 3) mm.
+        points: the loop points (k, 3) mm; the reference passes through each.
+        cycle: loop period (s); at least two cycles are needed.
+
+    Returns:
+        ``rms_mm``, ``max_mm`` (tip - reference after the first cycle); ``point_error_mm``
+        (|tip - p_k| in the last cycle when the reference is closest to p_k, i.e. passes it);
+        ``point_miss_mm`` (closest pass of each point in the last cycle); ``loop_size_mm``
+        (largest distance between two points); ``parked_rms_mm`` (RMS distance of the
+        reference from its centroid: the RMS error of the best motionless tip) and
+        ``parked_point_mm`` (farthest point from that centroid: its worst point error).
+    """
     after = t >= cycle - 1e-9
     if after.sum() < 2 or t[-1] < 2 * cycle - 1e-9:
         raise ValueError("gait metrics need at least two full cycles")
     err = np.linalg.norm(tip[after] - ref[after], axis=1)
-    points = controllers.load_gait_points(run.config.controller.points_file)
     last = t >= t[-1] - cycle - 1e-9
-    miss = [float(np.linalg.norm(tip[last] - p, axis=1).min()) for p in points]
+    at = [int(np.argmin(np.linalg.norm(ref[last] - p, axis=1))) for p in points]
+    centre = ref[after].mean(axis=0)
     return {
         "rms_mm": float(np.sqrt(np.mean(err**2))),
         "max_mm": float(err.max()),
-        "point_miss_mm": miss,
+        "point_error_mm": [
+            float(np.linalg.norm(tip[last][i] - p)) for i, p in zip(at, points, strict=True)
+        ],
+        "point_miss_mm": [float(np.linalg.norm(tip[last] - p, axis=1).min()) for p in points],
+        "loop_size_mm": float(
+            np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2).max()
+        ),
+        "parked_rms_mm": float(np.sqrt(np.mean(np.sum((ref[after] - centre) ** 2, axis=1)))),
+        "parked_point_mm": float(np.linalg.norm(points - centre, axis=1).max()),
     }
+
+
+def gait_errors(run: RunData) -> dict[str, Any]:
+    """:func:`loop_errors` of a ``gait_tracking`` run."""
+    points = controllers.load_gait_points(run.config.controller.points_file)
+    return loop_errors(
+        run.time,
+        run.signal("tip_mm"),
+        run.signal("tip_ref_mm"),
+        points,
+        run.config.controller.cycle_s,
+    )
 
 
 def element_response(run: RunData) -> dict[str, dict[str, float]]:
@@ -186,13 +225,23 @@ def metrics(run: RunData) -> dict[str, Any]:
     if _is_gait(run) and run.time[-1] >= 2 * run.config.controller.cycle_s - 1e-9:
         g = gait_errors(run)
         limb = run.params.limb_length_mm
+        worst = max(g["point_error_mm"])
         out.update(
             {
                 "tip_rms_error_mm": g["rms_mm"],
+                "tip_rms_error_fraction_of_loop": g["rms_mm"] / g["loop_size_mm"],
+                "tip_rms_error_to_parked": g["rms_mm"] / g["parked_rms_mm"],
                 "tip_rms_error_fraction_of_limb": g["rms_mm"] / limb,
                 "tip_max_error_mm": g["max_mm"],
+                "point_error_mm": g["point_error_mm"],
+                "point_error_max_mm": worst,
+                "point_error_max_fraction_of_loop": worst / g["loop_size_mm"],
+                "point_error_max_to_parked": worst / g["parked_point_mm"],
                 "point_miss_mm": g["point_miss_mm"],
                 "point_miss_max_fraction_of_limb": max(g["point_miss_mm"]) / limb,
+                "loop_size_mm": g["loop_size_mm"],
+                "parked_tip_rms_error_mm": g["parked_rms_mm"],
+                "parked_tip_point_error_mm": g["parked_point_mm"],
                 "ik_iterations_max": float(run.signal("ik_iterations").max()),
                 "ik_relative_error_max": float(run.signal("ik_relative_error").max()),
             }
@@ -260,26 +309,26 @@ PAPER_CHECKS = (
     *(_element_check(s) for s in SEGMENT_KEYS),
     PaperCheck(
         name="gait_tip_rms",
-        source="[centipede] Sec. 6, Fig. 14 (gait loop tracked); target 5 % of l1+..+l4 (choice)",
-        description="RMS tip error after the first cycle, fraction of the limb length",
+        source="[centipede] Sec. 6, Fig. 14 (gait loop tracked); <= 0.3 of a parked tip (choice)",
+        description="RMS tip error after the first cycle / that of a tip parked at the centroid",
         unit="-",
         paper_value=0.0,
-        tolerance=GAIT_RMS_FRACTION,
+        tolerance=GAIT_RMS_TO_PARKED,
         tolerance_kind="abs",
         comparison="at_most",
-        metric="tip_rms_error_fraction_of_limb",
+        metric="tip_rms_error_to_parked",
         applies=_gait,
     ),
     PaperCheck(
         name="gait_points_passed",
-        source="[centipede] Sec. 6, Figs. 13-14 (9 digitised points)",
-        description="worst closest pass of the 9 loop points in the last cycle, fraction of limb",
+        source="[centipede] Sec. 6, Figs. 13-14 (9 digitised points); <= 0.5 of a parked tip",
+        description="worst tip error at the 9 points (last cycle) / parked tip's worst point",
         unit="-",
         paper_value=0.0,
-        tolerance=GAIT_POINT_FRACTION,
+        tolerance=GAIT_POINT_TO_PARKED,
         tolerance_kind="abs",
         comparison="at_most",
-        metric="point_miss_max_fraction_of_limb",
+        metric="point_error_max_to_parked",
         applies=_gait,
     ),
     PaperCheck(

@@ -21,11 +21,12 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, Strict
 
 from biosim.common.anthropometry import load_table, scale_to_subject
+from biosim.core.randomize import PerturbationScale
 from biosim.core.schema import Bool, params_dataclass
 from biosim.systems.exoskeleton import names
 
@@ -170,6 +171,9 @@ class ExoInitialState:
             carry when the step begins); ``rest`` starts every link at l0 +
             ``length_change_m`` with zero length rate.
         length_change_m: l_i - l0_i of every link at t = 0 when ``lengths`` is ``rest``.
+        perturbation_scale: seeded normal perturbation of the fields in ``perturbation_sd``
+            (standard deviations at scale 1: every hinge offset independently); 0 = off
+            (README "Randomisation").
     """
 
     from_reference: Bool = True
@@ -180,6 +184,9 @@ class ExoInitialState:
     ] = (0.0,) * 12  # fmt: skip
     lengths: Literal["equilibrium", "rest"] = "equilibrium"
     length_change_m: Annotated[float, Strict(), Field(ge=-0.05, le=0.05)] = 0.0
+    perturbation_scale: PerturbationScale = 0.0
+
+    perturbation_sd: ClassVar[dict[str, float]] = {"hinge_offsets_deg": 0.5}
 
 
 def _parent(i: int) -> int:

@@ -11,6 +11,7 @@ import numpy as np
 
 from biosim.core.checks import ComparisonCheck, PaperCheck
 from biosim.core.plots import Panel, time_series_png
+from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
@@ -60,6 +61,7 @@ def initialize(
     rng: np.random.Generator,
 ) -> None:
     """The reference posture and rates at t = 0; lengths at equilibrium or at rest."""
+    initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     q, qd, qdd = np.zeros(12), np.zeros(12), np.zeros(12)
     if initial.from_reference:
         q, qd, qdd = StepReference(params).evaluate(0.0)

@@ -9,7 +9,9 @@ its ref. [20], are not published), and the stiffness is the start value F / dl_m
 from __future__ import annotations
 
 import math
+from typing import ClassVar
 
+from biosim.core.randomize import PerturbationScale
 from biosim.core.schema import bounded, params_dataclass
 
 Ratio = bounded(1e-3, 0.999)
@@ -88,9 +90,18 @@ class LinkInitialState:
         hinge_rate_deg_per_s: theta'(0).
         length_change_m: l(0) - l0 (deformable only).
         length_rate_m_per_s: l'(0) (deformable only).
+        perturbation_scale: seeded normal perturbation of the fields in ``perturbation_sd``
+            (standard deviations at scale 1); 0 = off (README "Randomisation").
     """
 
     hinge_angle_deg: Angle = 60.0
     hinge_rate_deg_per_s: bounded(-1e5, 1e5) = 0.0
     length_change_m: bounded(-10.0, 10.0) = 0.0
     length_rate_m_per_s: bounded(-1e3, 1e3) = 0.0
+    perturbation_scale: PerturbationScale = 0.0
+
+    perturbation_sd: ClassVar[dict[str, float]] = {
+        "hinge_angle_deg": 1.0,
+        "hinge_rate_deg_per_s": 5.0,
+        "length_change_m": 0.001,
+    }

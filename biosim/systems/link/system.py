@@ -12,6 +12,7 @@ import numpy as np
 from biosim.core.checks import PaperCheck
 from biosim.core.controller import NoGains, make_zero_controller
 from biosim.core.plots import Panel, time_series_png
+from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.errors import ConfigError
@@ -39,6 +40,7 @@ def initialize(
     variant: str,
     rng: np.random.Generator,
 ) -> None:
+    initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     h = model.joint(names.HINGE)
     data.qpos[h.qposadr[0]] = math.radians(initial.hinge_angle_deg)
     data.qvel[h.dofadr[0]] = math.radians(initial.hinge_rate_deg_per_s)

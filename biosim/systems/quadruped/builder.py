@@ -55,12 +55,18 @@ def legs(variant: str) -> tuple[str, ...]:
 
 
 def contact_groups(params: QuadrupedParams, variant: str) -> ContactGroups:
-    """One contact group per model leg (its C's arc capsules) and one for the trunk box."""
+    """One contact group per model leg (its C's arc capsules, the feet), then ``body``.
+
+    ``body`` holds every geom that is not a foot: the trunk box and the link-1 capsules (the
+    knee mounts carry no geom). Any floor contact of it is a fall.
+    """
     groups = {
         leg: tuple(names.arc_geom(leg, j) for j in range(params.n_arc_capsules))
         for leg in legs(variant)
     }
-    groups[names.TRUNK] = (names.TRUNK_GEOM,)
+    groups[names.BODY_GROUP] = (names.TRUNK_GEOM,) + tuple(
+        names.link1_geom(leg) for leg in legs(variant)
+    )
     return ContactGroups(groups=groups, ground=(names.FLOOR,), cop_groups=legs(variant))
 
 

@@ -7,8 +7,9 @@ contact and leg state, never from a clock:
   steps (or its psi passes ``lift_off_psi_rad``, the Table 2 sweep end, which forces lift-off);
 * flight -> next stance at the touchdown of the other pair.
 
-Per leg role (every torque clipped to the per-leg motor limits of the params, hip +-80 and
-knee +-100 N m by default, sized in :class:`QuadrupedParams`):
+Per leg role (every torque clipped to the per-leg motor model of the params: stall torques
+hip 80 and knee 100 N m, sized in :class:`QuadrupedParams`, on the torque-speed line of
+:func:`params.motor_torque_limits`, 40 rad/s no-load speed at the joint by default):
 
 * stance: the hip servoes body pitch (the stance hip is the only pitch actuator, as in
   Raibert's bound) and adds a backward-sweep thrust that grows with the speed deficit; the
@@ -39,7 +40,13 @@ from biosim.core.schema import bounded, bounded_int, params_dataclass
 from biosim.systems.quadruped import kinematics, names
 from biosim.systems.quadruped.builder import contact_groups
 from biosim.systems.quadruped.builder import legs as model_legs
-from biosim.systems.quadruped.params import PSI_RANGE_RAD, Angle, Factor, QuadrupedParams
+from biosim.systems.quadruped.params import (
+    PSI_RANGE_RAD,
+    Angle,
+    Factor,
+    QuadrupedParams,
+    motor_torque_limits,
+)
 
 Gain = bounded(0.0, 1e6)  # N m/rad, N m s/rad, N m s/m per physical leg
 
@@ -186,7 +193,7 @@ class BoundingController:
         self._a_hip = np.array([act(names.hip_motor(g)) for g in self.legs])
         self._a_knee = np.array([act(names.knee_motor(g)) for g in self.legs])
         self._a_k = np.array([act(names.stiffness_actuator(g)) for g in self.legs])
-        # Contact groups: one per leg (rows 0..n_legs-1, builder order), then the trunk.
+        # Contact groups: one per leg (rows 0..n_legs-1, builder order), then the body.
         self._contact_reader = ContactReader(model, contact_groups(p, variant))
         self._n_legs = len(self.legs)
         self._trunk = model.body(names.TRUNK).id
@@ -298,8 +305,10 @@ class BoundingController:
             app = min(max(app, p.appendage_min), p.appendage_max)
             self._appendage[i] = app
             self._k_eff[i] = kinematics.effective_stiffness(p, self._psi[i], app)
-            self._ctrl[self._a_hip[i]] = min(max(tau_hip, -self._hip_max), self._hip_max)
-            self._ctrl[self._a_knee[i]] = min(max(tau_knee, -self._knee_max), self._knee_max)
+            lo, hi = motor_torque_limits(p, self._hip_max, float(hip_v[i]))
+            self._ctrl[self._a_hip[i]] = min(max(tau_hip, lo), hi)
+            lo, hi = motor_torque_limits(p, self._knee_max, float(knee_v[i]))
+            self._ctrl[self._a_knee[i]] = min(max(tau_knee, lo), hi)
             self._ctrl[self._a_k[i]] = kinematics.slide_stiffness_factor(p, self._psi[i], app)
         return self._ctrl
 

@@ -7,7 +7,10 @@ Planar legs are ``back``/``front`` (each lumps a leg pair, [cleg] Sec. 2.1); spa
 MODEL = "quadruped"
 FLOOR = "floor"
 TRUNK = "trunk"  # the body ([cleg] Table 2: M, I)
-TRUNK_GEOM = "trunk_geom"  # box; touching the floor counts as a fall
+TRUNK_GEOM = "trunk_geom"  # box of the body
+#: Contact group of every non-foot geom (trunk box and the link-1 capsules): a fall if it
+#: touches the floor.
+BODY_GROUP = "body"
 ROOT_X = "root_x"  # planar root: slide along world x (m)
 ROOT_Z = "root_z"  # planar root: slide along world z (m)
 ROOT_PITCH = "root_pitch"  # planar root: hinge about -y, + nose up (rad)

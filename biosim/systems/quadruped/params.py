@@ -10,10 +10,11 @@ motors twice the torque; a *spatial* leg is one physical leg. The same values dr
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, Strict
 
+from biosim.core.randomize import PerturbationScale
 from biosim.core.schema import bounded, params_dataclass
 
 PositiveInt = Annotated[int, Strict(), Field(gt=2, le=64)]
@@ -79,6 +80,18 @@ class QuadrupedParams:
             +-40 N m the knee saturates for 91 % of back stance and the bound does not exceed
             ~8.7 m in 10 s (README). ~100 N m peak at the joint is the class of motor that
             quadrupeds of this mass carry.
+        motor_model: ``torque_speed_line`` (default): every hip and knee torque is clipped to
+            the line of a voltage-limited DC motor reflected through its gear, see
+            :func:`motor_torque_limits`; ``ideal``: the constant limits above only (the
+            torque source of earlier versions, kept for before/after comparisons).
+        motor_gear_ratio: N of the hip and knee actuators [C: a quasi-direct-drive actuator,
+            a large-gap-diameter BLDC with one planetary stage; the MIT Mini Cheetah's
+            actuator uses 6:1]. The joint torque limits above are its stall torques, so the
+            rotor stalls at limit / N (10 N m hip, 12.5 N m knee).
+        motor_no_load_speed_rad_per_s: rotor no-load speed at the bus voltage [C: 320 rad/s,
+            ~3060 rpm], i.e. 320 / N = 40 rad/s at the joint: the order of the ~40 rad/s
+            output speed of Mini-Cheetah-class QDD actuators. Peak motoring power of the line
+            is tau_stall omega_0 / 4: 800 W (hip), 1000 W (knee) per physical leg.
         contact_timeconst_s: solref time constant of the ground contact [C].
         gravity_m_per_s2: g.
     """
@@ -114,6 +127,9 @@ class QuadrupedParams:
     joint_damping_n_m_s_per_rad: bounded(0.0, 1e6) = 0.05
     hip_torque_max_n_m: Torque = 80.0
     knee_torque_max_n_m: Torque = 100.0
+    motor_model: Literal["torque_speed_line", "ideal"] = "torque_speed_line"
+    motor_gear_ratio: bounded(1.0, 1e3) = 8.0
+    motor_no_load_speed_rad_per_s: bounded(1e-3, 1e5) = 320.0
     contact_timeconst_s: bounded(1e-6, 1.0) = 0.01
     gravity_m_per_s2: bounded(1e-3, 1e3) = 9.81
 
@@ -134,9 +150,32 @@ class QuadrupedParams:
         return 0.5 * self.hip_spacing_m
 
     @property
+    def joint_no_load_speed_rad_per_s(self) -> float:
+        """omega_0 at the joint: the rotor no-load speed reflected through the gear."""
+        return self.motor_no_load_speed_rad_per_s / self.motor_gear_ratio
+
+    @property
     def leg_length_m(self) -> float:
         """Hip to ground at the home pose: l1 + 2 r_l (0.65 m, [cleg] Sec. 3.3)."""
         return self.link1_length_m + 2.0 * self.c_leg_radius_m
+
+
+def motor_torque_limits(
+    params: QuadrupedParams, stall_torque_n_m: float, speed_rad_per_s: float
+) -> tuple[float, float]:
+    """(lowest, highest) joint torque a motor can give at joint speed omega.
+
+    ``torque_speed_line``: the voltage-limited DC motor through gear N. Driving in the
+    direction of motion (motoring) it gives at most tau_s (1 - |omega| / omega_0), nothing
+    beyond omega_0; braking (torque against the motion, back-EMF helping) it is limited by its
+    current, i.e. tau_s. tau_s is the joint stall torque (the hip/knee limit), omega_0 =
+    motor_no_load_speed / N. ``ideal``: +-tau_s at every speed.
+    """
+    ts = stall_torque_n_m
+    if params.motor_model == "ideal":
+        return -ts, ts
+    drive = ts * max(0.0, 1.0 - abs(speed_rad_per_s) / params.joint_no_load_speed_rad_per_s)
+    return (-ts, drive) if speed_rad_per_s >= 0 else (-drive, ts)
 
 
 @params_dataclass
@@ -157,6 +196,9 @@ class QuadrupedInitialState:
         pitch_rate_rad_per_s: body pitch rate, + nose up [C]; a bound enters back stance
             pitching up.
         clearance_m: start this far above the slope (settles onto the legs).
+        perturbation_scale: seeded normal perturbation of the fields in ``perturbation_sd``
+            (standard deviations at scale 1, clipped to each field's range: the clearance
+            stays >= 0); 0 = off (README "Randomisation").
     """
 
     pitch_rad: Angle = 0.0
@@ -167,3 +209,11 @@ class QuadrupedInitialState:
     forward_speed_m_per_s: bounded(-100.0, 100.0) = 0.0
     pitch_rate_rad_per_s: bounded(-1e3, 1e3) = 0.0
     clearance_m: bounded(0.0, 10.0) = 0.002
+    perturbation_scale: PerturbationScale = 0.0
+
+    perturbation_sd: ClassVar[dict[str, float]] = {
+        "pitch_rad": 0.02,
+        "forward_speed_m_per_s": 0.05,
+        "pitch_rate_rad_per_s": 0.05,
+        "clearance_m": 0.001,
+    }

@@ -11,6 +11,7 @@ import numpy as np
 
 from biosim.core.checks import PaperCheck
 from biosim.core.contact import ContactReader
+from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
@@ -30,7 +31,7 @@ def initialize(
     rng: np.random.Generator,
 ) -> None:
     """Home pose on the slope, the back toe at the world origin ([cleg] Sec. 3.3, Table 1)."""
-    p, ini = params, initial
+    p, ini = params, perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     normal, tangent = kinematics.slope_frame(p.incline_rad)
     com = p.half_spacing_m * tangent + (p.leg_length_m + ini.clearance_m) * normal
     pitch = p.incline_rad + ini.pitch_rad
@@ -65,14 +66,15 @@ def _leg_ids(model: mujoco.MjModel, leg: str) -> tuple[int, int]:
 
 
 def signals(model: mujoco.MjModel, params: QuadrupedParams, variant: str) -> dict[str, Any]:
-    """Body pose in slope coordinates, per-leg psi/chord/contact, trunk contact, motor power."""
+    """Body pose in slope coordinates, per-leg psi/chord/contact, body contact, motor power,
+    chord-spring stiffness and power."""
     p = params
     legs = model_legs(variant)
     normal, tangent = kinematics.slope_frame(p.incline_rad)
     trunk = model.body(names.TRUNK).id
     sites = [_leg_ids(model, leg) for leg in legs]
     slide_q = [int(model.joint(names.chord_slide(leg)).qposadr[0]) for leg in legs]
-    reader = ContactReader(model, contact_groups(p, variant))  # rows: legs, then the trunk
+    reader = ContactReader(model, contact_groups(p, variant))  # rows: legs, then the body
     motors = np.array(
         [model.actuator(names.hip_motor(leg)).id for leg in legs]
         + [model.actuator(names.knee_motor(leg)).id for leg in legs]
@@ -97,8 +99,11 @@ def signals(model: mujoco.MjModel, params: QuadrupedParams, variant: str) -> dic
         # Normal ground reaction of each leg's C (along each contact's normal).
         return reader.normal_forces(d)[: len(legs)]
 
-    def trunk_contact(m: mujoco.MjModel, d: mujoco.MjData) -> float:
+    def body_contact(m: mujoco.MjModel, d: mujoco.MjData) -> float:
+        # any non-foot geom (trunk box, link-1 capsules) on the floor
         return float(reader.in_contact(d)[len(legs)])
+
+    spring_gain = -model.actuator_gainprm[springs, 1]  # n k (N/m) per unit ctrl
 
     def pitch(m: mujoco.MjModel, d: mujoco.MjData) -> float:
         R = d.xmat[trunk].reshape(3, 3)
@@ -112,9 +117,13 @@ def signals(model: mujoco.MjModel, params: QuadrupedParams, variant: str) -> dic
         "psi_geometric_rad": psi,
         "chord_compression_m": chord_compression,
         "foot_normal_force_n": normal_force,
-        "trunk_floor_contact": trunk_contact,
+        "body_floor_contact": body_contact,
         "motor_power_w": lambda m, d: d.actuator_force[motors] * d.actuator_velocity[motors],
         "spring_power_w": lambda m, d: d.actuator_force[springs] * d.actuator_velocity[springs],
+        # slide stiffness of each model leg's chord spring as set by ctrl (N/m, the pair's in
+        # the planar model): the quantity whose changes cost work, see stiffness_modulation_work
+        "chord_slide_stiffness_n_per_m": lambda m, d: spring_gain * d.ctrl[springs],
+        "chord_slide_m": lambda m, d: np.array([d.qpos[q] for q in slide_q]),
     }
 
 
@@ -196,18 +205,62 @@ def max_abs_pitch(run: RunData) -> float:
     return float(np.abs(run.signal("pitch_rad")).max())
 
 
-def trunk_touched(run: RunData) -> bool:
-    return bool(run.signal("trunk_floor_contact").max() > 0)
+def body_touched(run: RunData) -> bool:
+    """Any non-foot geom (trunk box or a link 1) touched the floor (contact group ``body``)."""
+    return bool(run.signal("body_floor_contact").max() > 0)
 
 
-def cost_of_transport(run: RunData) -> float:
-    """Positive-and-negative motor work sum |tau q'| dt over (m g horizontal distance) [P: none]."""
-    t = run.time
+def stiffness_modulation_work(run: RunData) -> np.ndarray:
+    """Work (J) put into the chord springs by changing their stiffness, (samples, legs).
+
+    A spring of slide stiffness k holding a compression s stores 1/2 k s^2; changing k by dk at
+    that s changes the stored energy by 1/2 s^2 dk, which whatever sets the stiffness (the
+    sliding appendage, and the psi law of the C) must supply. The controller writes k at each
+    recorded state (ctrl of sample i acts from state i), so sample i carries
+    1/2 s_i^2 (k_i - k_{i-1}) per leg (k_{-1} = 0: MuJoCo starts with ctrl 0). Each leg's
+    mechanism does its own work: charge |.| per leg, not of the sum over legs.
+    """
+    k = run.signal("chord_slide_stiffness_n_per_m")
+    s = run.signal("chord_slide_m")
+    dk = np.diff(k, axis=0, prepend=np.zeros((1, k.shape[1])))
+    return 0.5 * s * s * dk
+
+
+def motor_work_abs(run: RunData) -> float:
+    """Hip and knee motor work, positive and negative: sum |tau q'| dt (J, trapezoid)."""
     power = np.abs(run.signal("motor_power_w")).sum(axis=1)
-    work = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
+    return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(run.time)))
+
+
+def _weight_times_distance(run: RunData) -> float:
     mass = float(run.model.body_subtreemass[run.model.body(names.TRUNK).id])
     dist = abs(float(run.signal("body_pos_m")[-1, 0] - run.signal("body_pos_m")[0, 0]))
-    return work / (mass * run.params.gravity_m_per_s2 * dist) if dist > 0 else math.nan
+    return mass * run.params.gravity_m_per_s2 * dist
+
+
+def cost_of_transport(run: RunData, include_stiffness: bool = True) -> float:
+    """Mechanical cost of transport: actuator work over (m g horizontal distance) [P: none].
+
+    Actuator work = the motors' sum |tau q'| dt plus, unless ``include_stiffness`` is False,
+    the stiffness-modulation work sum |1/2 s^2 dk| (:func:`stiffness_modulation_work`), the
+    work of the mechanism that sets the chord stiffness (README "Energy accounting").
+    """
+    work = motor_work_abs(run)
+    if include_stiffness:
+        work += float(np.abs(stiffness_modulation_work(run)).sum())
+    wd = _weight_times_distance(run)
+    return work / wd if wd > 0 else math.nan
+
+
+def _motor_peaks(run: RunData, joint: str) -> tuple[float, float]:
+    """(peak |joint speed| rad/s, peak motoring power tau q' W per physical leg) of hips/knees."""
+    legs = model_legs(run.config.variant)
+    jname = names.hip if joint == "hip" else names.knee
+    mname = names.hip_motor if joint == "hip" else names.knee_motor
+    torque = run.arrays["actuator_force"]  # = ctrl = torque per physical leg
+    speed = np.stack([run.qvel_of(jname(leg)) for leg in legs], axis=1)
+    tau = torque[:, [run.model.actuator(mname(leg)).id for leg in legs]]
+    return float(np.abs(speed).max()), float((tau * speed).max())
 
 
 def metrics(run: RunData) -> dict[str, Any]:
@@ -239,7 +292,7 @@ def metrics(run: RunData) -> dict[str, Any]:
         "pitch_max_rad": float(run.signal("pitch_rad").max()),
         "body_height_mean_m": float(run.signal("body_height_m").mean()),
         "body_height_min_m": float(run.signal("body_height_m").min()),
-        "trunk_touched_ground": trunk_touched(run),
+        "body_touched_ground": body_touched(run),
         "complete_cycles": cycles,
         "phase_order_fraction": phase_order_fraction(run),
         "stride_frequency_hz": cycles / duration if duration > 0 else math.nan,
@@ -249,6 +302,14 @@ def metrics(run: RunData) -> dict[str, Any]:
         "peak_hip_torque_n_m_per_leg": float(np.abs(torque[:, ids_hip]).max()),
         "peak_knee_torque_n_m_per_leg": float(np.abs(torque[:, ids_knee]).max()),
         "cost_of_transport": cost_of_transport(run),
+        "cost_of_transport_motors_only": cost_of_transport(run, include_stiffness=False),
+        "motor_work_abs_j": motor_work_abs(run),
+        "stiffness_modulation_work_net_j": float(stiffness_modulation_work(run).sum()),
+        "stiffness_modulation_work_abs_j": float(np.abs(stiffness_modulation_work(run)).sum()),
+        "peak_hip_speed_rad_per_s": _motor_peaks(run, "hip")[0],
+        "peak_knee_speed_rad_per_s": _motor_peaks(run, "knee")[0],
+        "peak_hip_power_w_per_leg": _motor_peaks(run, "hip")[1],
+        "peak_knee_power_w_per_leg": _motor_peaks(run, "knee")[1],
         "spring_net_work_j": float(
             np.sum(run.signal("spring_power_w").sum(axis=1)[:-1] * np.diff(t))
         ),
@@ -384,13 +445,13 @@ PAPER_CHECKS = (
     PaperCheck(
         name="no_body_ground_contact",
         source="(choice) no fall: no body-ground contact; see README",
-        description="1 if the body box ever touched the ground",
+        description="1 if any non-foot geom (trunk box, link 1) ever touched the ground",
         unit="-",
         paper_value=0.0,
         tolerance=0.0,
         tolerance_kind="abs",
         comparison="at_most",
-        metric="trunk_touched_ground",
+        metric="body_touched_ground",
         applies=_bounding_run,
     ),
     PaperCheck(

@@ -15,10 +15,10 @@ from biosim.systems.centipede.builder import build
 from biosim.systems.centipede.params import CentipedeParams
 
 CONFIGS = Path(__file__).resolve().parents[4] / "configs"
-#: RMS tip error after the first cycle < 5 % of l1+..+l4 = 4.531 mm ([C]; [centipede] Fig. 14).
-RMS_FRACTION = system.GAIT_RMS_FRACTION
-#: Every loop point passed within 10 % of the limb length ([C]; [centipede] Figs. 13-14).
-POINT_FRACTION = system.GAIT_POINT_FRACTION
+#: RMS tip error after the first cycle <= 0.3 of a tip parked at the loop's centroid ([C]).
+RMS_TO_PARKED = system.GAIT_RMS_TO_PARKED
+#: Tip error at the 9 loop points <= 0.5 of the parked tip's worst point ([C]).
+POINT_TO_PARKED = system.GAIT_POINT_TO_PARKED
 #: The data file holds 9 static equilibria of the default limb, printed to 9 digits.
 POINTS_TOL_MM = 1e-6
 #: Underactuation: at least four of five joints move though only two tendons are driven.
@@ -53,13 +53,61 @@ def test_gait_loop_is_tracked(gait) -> None:
     assert gait.diverged is None
     assert gait.run.arrays["ctrl"].min() >= 0.0  # the inputs only pull
     r = gait.metrics["results"]
-    limb = CentipedeParams().limb_length_mm
-    assert r["tip_rms_error_mm"] < RMS_FRACTION * limb, r["tip_rms_error_mm"]
-    assert max(r["point_miss_mm"]) < POINT_FRACTION * limb, r["point_miss_mm"]
+    assert r["tip_rms_error_mm"] < RMS_TO_PARKED * r["parked_tip_rms_error_mm"], r
+    assert max(r["point_error_mm"]) < POINT_TO_PARKED * r["parked_tip_point_error_mm"], r
+    assert max(r["point_miss_mm"]) <= max(r["point_error_mm"])  # a closest pass is closer
     assert r["ik_relative_error_max"] < 1e-6
     assert gait.run.model.nu == 2
     assert r["joints_moving"] >= MIN_MOVING_JOINTS, r["joint_peak_to_peak_rad"]
     assert gait.metrics["gates_passed"]
+
+
+def test_parked_tip_baseline_is_the_loop_and_fails_the_gates(gait) -> None:
+    """The baseline comes from the reference itself, and a motionless tip fails both gates."""
+    run, r = gait.run, gait.metrics["results"]
+    cycle = run.config.controller.cycle_s
+    ref, pts = run.signal("tip_ref_mm"), controllers.load_gait_points()
+    after = run.time >= cycle - 1e-9
+    centre = ref[after].mean(axis=0)
+    rms = np.sqrt(np.mean(np.sum((ref[after] - centre) ** 2, axis=1)))
+    assert r["parked_tip_rms_error_mm"] == pytest.approx(rms)
+    far = np.linalg.norm(pts - centre, axis=1).max()
+    assert r["parked_tip_point_error_mm"] == pytest.approx(far)
+    # The loop is small (~0.6 mm) next to the limb (4.531 mm): the parked tip is within
+    # 10 % of the limb length everywhere, the old fraction-of-limb gates it could nearly pass.
+    assert r["parked_tip_point_error_mm"] < 0.1 * CentipedeParams().limb_length_mm
+    parked = np.broadcast_to(centre, ref.shape)
+    g = system.loop_errors(run.time, parked, ref, pts, cycle)
+    assert g["rms_mm"] / g["parked_rms_mm"] == pytest.approx(1.0)
+    assert g["rms_mm"] / g["parked_rms_mm"] > RMS_TO_PARKED
+    assert max(g["point_error_mm"]) / g["parked_point_mm"] == pytest.approx(1.0)
+    assert max(g["point_error_mm"]) / g["parked_point_mm"] > POINT_TO_PARKED
+    # ... so do the run's paper checks when fed the parked tip's numbers.
+    parked_results = {
+        **r,
+        "tip_rms_error_to_parked": g["rms_mm"] / g["parked_rms_mm"],
+        "point_error_max_to_parked": max(g["point_error_mm"]) / g["parked_point_mm"],
+    }
+    for check in system.PAPER_CHECKS:
+        if check.name in ("gait_tip_rms", "gait_points_passed"):
+            assert check.evaluate(run, r)["passed"], check.name
+            assert not check.evaluate(run, parked_results)["passed"], check.name
+
+
+def test_pull_feasible_timing_reduces_pushing() -> None:
+    """The retimed reference (same path) needs far less push than uniform timing."""
+    m = build(CentipedeParams(), "limb").compile()
+    cfg = controllers.GaitConfig()
+    tracker = controllers.GaitTracker(cfg, CentipedeParams(), m)
+    ref = tracker.ref
+    retimed = controllers.push_demand(controllers.reference_tensions(m, ref, 2.0, 400))
+    knots = ref.knots.copy()
+    assert knots[0] == 0.0 and (np.diff(np.r_[knots, cfg.cycle_s]) > 0).all()
+    # Same path: each point's (phi0, phi1) is reached, now at its new time.
+    np.testing.assert_allclose(np.array([ref.pose(k)[:2] for k in knots]), ref.proximal)
+    ref.retime(np.arange(9) * cfg.cycle_s / 9)
+    uniform = controllers.push_demand(controllers.reference_tensions(m, ref, 2.0, 400))
+    assert retimed < 0.5 * uniform, (retimed, uniform)
 
 
 def test_gait_tracking_needs_the_controller() -> None:
@@ -82,7 +130,7 @@ def test_gait_tracking_needs_the_controller() -> None:
         }
     )
     r = run_experiment(cfg, write=False).metrics["results"]
-    assert r["tip_rms_error_mm"] > RMS_FRACTION * CentipedeParams().limb_length_mm
+    assert r["tip_rms_error_to_parked"] > RMS_TO_PARKED
 
 
 @pytest.mark.parametrize("name", ["centipede_inputs_a.yaml", "centipede_inputs_ab.yaml"])
@@ -140,9 +188,8 @@ def test_pull_only_muscles_need_a_slower_gait() -> None:
     )
     r_fast = run_experiment(fast, write=False)
     assert r_fast.run.arrays["ctrl"].min() >= 0.0
-    limb = CentipedeParams().limb_length_mm
-    assert r_fast.metrics["results"]["tip_rms_error_mm"] > RMS_FRACTION * limb
+    assert r_fast.metrics["results"]["tip_rms_error_to_parked"] > RMS_TO_PARKED
     signed = run_experiment(load_config(CONFIGS / "centipede_gait_signed.yaml"), write=False)
     assert signed.run.arrays["ctrl"].min() < 0.0
-    assert signed.metrics["results"]["tip_rms_error_mm"] < RMS_FRACTION * limb
+    assert signed.metrics["results"]["tip_rms_error_to_parked"] < RMS_TO_PARKED
     assert signed.metrics["gates_passed"]

@@ -20,10 +20,13 @@ APP_AC_TOL = 2e-6
 APP_D_TOL = 2e-4
 #: Appendix D rows whose printed gamma is pi - arccos(u_z) (derived; README).
 N_GAMMA_FLIPPED = 24
-#: Tendon rest length vs Appendix B ([C]: 0.5 %).
-REST_LENGTH_RTOL = 0.005
-#: Tendon rest direction vs Appendix C ([C]: cosine > 0.999).
-REST_COSINE_MIN = 0.999
+#: Tendon rest length vs |r - q|: exact by construction (the builder sets the ends to mid
+#: -/+ (r - q)/2), so only float rounding through the frame chain is allowed.
+REST_LENGTH_RTOL = 1e-9
+#: Tendon rest direction vs Appendix C (printed to 6 digits: APP_AC_TOL).
+REST_COSINE_MIN = 1.0 - 1e-9
+#: Rest moment arms, MuJoCo ten_J vs the hand formula u . (n x (b - o)) (mm).
+HAND_MOMENT_ARM_TOL_MM = 1e-9
 #: Moment arms (MuJoCo ten_J) vs central differences of ten_length (h = 1e-6 rad).
 MOMENT_ARM_TOL_MM = 1e-7
 
@@ -98,7 +101,7 @@ def test_tendon_rest_vectors_are_the_appendix_vectors(limb) -> None:
     for mu in MUSCLES:
         t = m.tendon(mu.tendon).id
         L = d.ten_length[t]
-        worst_len = max(worst_len, abs(L - mu.length_mm) / mu.length_mm)
+        worst_len = max(worst_len, abs(L - mu.length_from_vector) / mu.length_from_vector)
         q = d.site(names.origin_site(mu.name)).xpos
         r = d.site(names.insertion_site(mu.name)).xpos
         v_leg = PAPER_TO_WORLD.T @ (r - q)
@@ -108,7 +111,51 @@ def test_tendon_rest_vectors_are_the_appendix_vectors(limb) -> None:
         # The spring is relaxed at rest.
         assert abs(m.tendon_lengthspring[t, 0] - L) < 1e-9
     assert worst_len < REST_LENGTH_RTOL, worst_len
-    assert worst_cos > REST_COSINE_MIN, worst_cos
+    assert worst_cos > REST_COSINE_MIN - APP_AC_TOL, worst_cos
+
+
+def test_rest_moment_arms_by_hand(limb) -> None:
+    """What the builder does not guarantee: the lever arm each muscle gets about each joint.
+
+    Independent of MuJoCo: at rest a straight muscle from a (proximal) to b (distal) lengthens
+    by u . (n_j x (b - o_j)) per radian of joint j (axis n_j through o_j, u = (b - a)/|b - a|),
+    since turning joint j moves b only. Compared with MuJoCo's tendon Jacobian, and with the
+    generalised force that a unit input tension applies (qfrc_actuator = -ten_J).
+    """
+    m, d = limb
+    J = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    z = muscles.joint_z_mm(P)
+    axes = [np.array([0.0, 1.0, 0.0])] + [np.array([-1.0, 0.0, 0.0])] * 4  # Eq. 3 frame
+    largest = 0.0
+    for mu in MUSCLES:
+        a, b = muscles.attachment_points(mu, P)
+        u = (b - a) / np.linalg.norm(b - a)
+        hand = np.zeros(5)
+        for j in muscles.crossed_joints(mu):
+            hand[j] = u @ np.cross(axes[j], b - np.array([0.0, 0.0, z[j]]))
+        np.testing.assert_allclose(
+            J[m.tendon(mu.tendon).id], hand, atol=HAND_MOMENT_ARM_TOL_MM, err_msg=mu.name
+        )
+        largest = max(largest, float(np.abs(hand).max()))
+    # The lever arms are of the attachment offset's size (1 mm), not zero.
+    assert 0.5 * P.attachment_offset_mm < largest < 5.0 * P.attachment_offset_mm
+    d2 = mujoco.MjData(m)
+    d2.ctrl[:] = [1.0, 0.0]
+    mujoco.mj_forward(m, d2)
+    np.testing.assert_allclose(
+        d2.qfrc_actuator, -J[m.tendon(names.INPUTS[0]).id], atol=HAND_MOMENT_ARM_TOL_MM
+    )
+
+
+def test_draw_passive_tendons_off_hides_only_the_passive_muscles() -> None:
+    m = build(CentipedeParams(draw_passive_tendons=False), "limb").compile()
+    ref = build(P, "limb").compile()
+    opt = mujoco.MjvOption()  # the default scene option draws tendon groups 0-2
+    drawn = [t for t in range(m.ntendon) if opt.tendongroup[m.tendon_group[t]]]
+    assert {m.tendon(t).name for t in drawn} == set(names.INPUTS)
+    np.testing.assert_array_equal(m.tendon_stiffness, ref.tendon_stiffness)
+    np.testing.assert_array_equal(m.site_pos, ref.site_pos)
 
 
 def test_moment_arms_equal_length_differences(limb) -> None:

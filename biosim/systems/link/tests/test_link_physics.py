@@ -192,9 +192,18 @@ def test_params_reject_unphysical_values() -> None:
     from biosim.errors import ConfigError
 
     for bad in ({"com_ratio": 1.2}, {"mass_kg": -1.0}, {"stiffness_n_per_m": 0.0}):
-        with pytest.raises(ConfigError):
+        with pytest.raises(ConfigError) as info:
             resolve(_config("deformable", params=bad))
-    assert dataclasses.is_dataclass(LinkParams())
+        ((key, value),) = bad.items()
+        assert (info.value.key, info.value.value) == (f"params.{key}", value)
+    # The same keys inside their ranges are accepted and reach the compiled model.
+    ok = {"com_ratio": 0.9, "mass_kg": 2.0, "stiffness_n_per_m": 10.0}
+    run = _run(_config("deformable", params=ok, sim={"duration_s": 0.01}))
+    assert run.params == dataclasses.replace(LinkParams(), **ok)
+    p = run.params
+    assert run.model.body_mass.sum() == pytest.approx(
+        p.mass_kg + p.end_mass_kg + p.link_body_mass_kg, rel=1e-12
+    )
 
 
 # Prescribed motion: mj_inverse vs the corrected Eqs. 17-19, as a fraction of the peak [C].

@@ -14,7 +14,12 @@ import pytest
 
 from biosim.systems.quadruped import kinematics, names
 from biosim.systems.quadruped.builder import build, build_leg_rig, build_roll_rig
-from biosim.systems.quadruped.params import PSI_RANGE_RAD, QuadrupedInitialState, QuadrupedParams
+from biosim.systems.quadruped.params import (
+    PSI_RANGE_RAD,
+    QuadrupedInitialState,
+    QuadrupedParams,
+    motor_torque_limits,
+)
 from biosim.systems.quadruped.system import initialize
 
 # [cleg] Sec. 3.3 / Table 2: home COM (0.40, 0.65) m from the back toe; forward kinematics of
@@ -194,9 +199,31 @@ def test_consistent_law_positive_and_published_law_clamped() -> None:
     with pytest.warns(UserWarning, match="negative"):
         lowest = kinematics.check_published_law(pub)
     assert lowest == pytest.approx(-1.0, abs=1e-4)  # derived from Table 2 (C = 10): down to -k
-    assert math.cos(10 * PSI_RANGE_RAD) == pytest.approx(-0.763, abs=1e-3)  # at the sweep ends
     kp = np.array([kinematics.effective_stiffness(pub, x) for x in psi])
     assert kp.min() == 0.0 and kp.max() == pytest.approx(3600.0)
+    # clamped where the printed law is negative: at the sweep ends (raw -0.763 k) and between
+    # its zeros pi/20 = 0.157 and 3 pi/20 = 0.471 rad; positive again past 5 pi/20 = 0.785 rad
+    assert kinematics.effective_stiffness(pub, PSI_RANGE_RAD) == 0.0
+    assert kinematics.effective_stiffness(pub, -0.3) == 0.0
+    assert kinematics.effective_stiffness(pub, 0.6) > 0.5 * 3600.0
+    assert np.mean(kp == 0.0) == pytest.approx(0.46, abs=0.02)  # README: 46 % of the sweep
+
+
+def test_motor_line_numbers() -> None:
+    """Default motor model (params): 8:1 gear, 320 rad/s rotor no-load -> 40 rad/s at the joint.
+
+    Knee stall 100 N m: at +20 rad/s it can drive 50 N m forward and brake 100 N m; at -20 the
+    mirror image; past 40 rad/s it gives no driving torque. ``ideal`` ignores the speed.
+    """
+    p = QuadrupedParams()
+    assert p.motor_model == "torque_speed_line"
+    assert p.joint_no_load_speed_rad_per_s == pytest.approx(40.0)
+    assert motor_torque_limits(p, 100.0, 20.0) == pytest.approx((-100.0, 50.0))
+    assert motor_torque_limits(p, 100.0, -20.0) == pytest.approx((-50.0, 100.0))
+    assert motor_torque_limits(p, 100.0, 45.0) == pytest.approx((-100.0, 0.0))
+    assert motor_torque_limits(p, 100.0, 0.0) == pytest.approx((-100.0, 100.0))
+    ideal = QuadrupedParams(motor_model="ideal")
+    assert motor_torque_limits(ideal, 100.0, 45.0) == pytest.approx((-100.0, 100.0))
 
 
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
@@ -209,3 +236,23 @@ def test_structure_and_mass(variant: str) -> None:
     assert float(model.body_subtreemass[0]) == pytest.approx(TOTAL_MASS_KG, abs=0.01)
     assert model.body(names.TRUNK).mass[0] == pytest.approx(23.0)
     assert model.body_inertia[model.body(names.TRUNK).id][1] == pytest.approx(1.091)
+
+
+@pytest.mark.parametrize("variant", ["planar", "spatial"])
+def test_body_contact_group_covers_every_non_foot_geom(variant: str) -> None:
+    """A fall is detected on any robot geom that is not a foot: every collidable geom of the
+    model is the floor, an arc capsule of a C (a foot group) or in the ``body`` group."""
+    from biosim.systems.quadruped.builder import contact_groups, legs
+
+    p = QuadrupedParams()
+    model = build(p, variant).compile()
+    groups = contact_groups(p, variant)
+    feet = {g for leg in legs(variant) for g in groups.groups[leg]}
+    body = set(groups.groups[names.BODY_GROUP])
+    assert not feet & body
+    for gid in range(model.ngeom):
+        name = model.geom(gid).name
+        if name == names.FLOOR or not (model.geom_contype[gid] or model.geom_conaffinity[gid]):
+            continue
+        assert name in feet or name in body, name
+    assert names.TRUNK_GEOM in body and names.link1_geom(legs(variant)[0]) in body
