@@ -155,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("bench_results/bench.json"))
     ap.add_argument("--sweep", action="store_true", help="benchmark a 16-case sweep instead")
     ap.add_argument("--sweep-config", default="configs/link_swing.yaml")
-    ap.add_argument("--sweep-duration", type=float, default=5.0, help="sim time per case (s)")
+    ap.add_argument("--sweep-duration", type=float, default=10.0, help="sim time per case (s)")
     args = ap.parse_args(argv)
     if args.sweep:
         args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -231,7 +231,8 @@ def _metrics_back(out: Path) -> dict[str, dict[str, str]]:
             cell = r[f"check.{c['name']}.value"]
             v = c["simulated_value"]
             assert (cell == "" and (v is None or not math.isfinite(v))) or float(cell) == v
-            assert r[f"check.{c['name']}.passed"] == ("pass" if c["passed"] else "fail")
+            verdict = ("pass" if c["passed"] else "fail") if c.get("evaluated", True) else None
+            assert r[f"check.{c['name']}.passed"] == (verdict or "not evaluated")
         cfg = yaml.safe_load((out / f"case-{r['case']}" / "config.yaml").read_text())
         assert float(r["params.stiffness_n_per_m"]) == cfg["params"]["stiffness_n_per_m"]
         assert float(r["initial.hinge_angle_deg"]) == cfg["initial"]["hinge_angle_deg"]
