@@ -115,6 +115,7 @@ _ENTRIES: dict[str, str] = {
     "quadruped": "biosim.systems.quadruped.system:SYSTEM",
     "exoskeleton": "biosim.systems.exoskeleton.system:SYSTEM",
     "child": "biosim.systems.child.system:SYSTEM",
+    "human": "biosim.systems.human.system:SYSTEM",
 }
 
 

@@ -40,7 +40,28 @@ from biosim.systems.child.params import (
     chain_offsets_m,
 )
 
-VARIANTS = ("fixed_foot",)
+#: ``prosthesis`` (:func:`add_prosthesis`) is built but not registered: its forward run
+#: does not yet pass its cam-coupling and energy-balance gates (README "Not done").
+VARIANTS = ("fixed_foot", "orthosis")
+
+#: Solver time constant (s) of the prosthesis rig's joint locks and of the cam coupling
+#: (choice: stiff, and at least 2 timesteps of the system's 0.25 ms step).
+LOCK_TIMECONST_S = 0.002
+#: Radial offset of each cable's end anchor beyond the pulley rim (fraction of the radius;
+#: MuJoCo's wrapping needs the end site outside the cylinder; choice).
+ANCHOR_OFFSET = 0.02
+#: The two cable grooves on the pulley, y offsets from the knee (m; choice).
+GROOVE_Y_M = {"cable_flexion": 0.006, "cable_extension": -0.006}
+#: Wrap angle of each cable on the pulley at knee 0 (rad; choice). The flexion cable's wrap
+#: shrinks by the flexion angle, the extension cable's grows by it; the tangent (the moment
+#: arm r) holds while the wrap lies in (0, pi): flexion up to 168.6 deg, extension from
+#: -20 deg to 160 deg (the knee's range is -15 ... 140 deg).
+REST_WRAP_RAD = {
+    "cable_flexion": math.pi - math.acos(1.0 / (1.0 + ANCHOR_OFFSET)),
+    "cable_extension": math.radians(20.0),
+}
+#: Spool travel (m): the slide range of each cable's motor end (choice).
+SPOOL_RANGE_M = (-0.1, 0.1)
 
 _LEFT = (0.25, 0.5, 0.85, 1.0)
 _RIGHT = (0.85, 0.45, 0.25, 1.0)
@@ -60,7 +81,11 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
 
     Args:
         params: chain parameters (SI).
-        variant: ``fixed_foot`` (the left foot fixed to the ground, the paper's study).
+        variant: ``fixed_foot`` (the left foot fixed to the ground, the paper's study);
+            ``orthosis`` (the same chain, the right knee driven only by the cable orthosis:
+            :func:`add_orthosis`); ``prosthesis`` (the right knee a passive cam knee with its
+            absorber, the rest of the chain locked as a test rig, the right hip on a
+            position servo: :func:`add_prosthesis`).
 
     Returns:
         An uncompiled spec; sim options are set by the runner.
@@ -88,6 +113,8 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
         data = table[i]
         body = parent.add_body(name=bname, pos=list(offsets[i]))
         lo, hi = JOINT_RANGE_DEG[jname[:-2]]
+        if variant == "prosthesis" and jname == names.knee("r"):
+            lo = p.extension_stop_deg
         body.add_joint(
             name=jname,
             type=mujoco.mjtJoint.mjJNT_HINGE,
@@ -118,8 +145,13 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     hat = table[names.BODIES.index("pelvis")]
     pelvis.add_site(name=names.HAT_COM, pos=list(hat.com_m), size=[0.03, 0, 0])
     spec.body("toes_r").add_site(name=names.TOE_TIP_R, pos=list(offsets[-1]), size=[0.006, 0, 0])
+    if variant == "prosthesis":
+        add_prosthesis(spec, p)
+        return spec
     for leg in ("l", "r"):
         for jname in names.sagittal(leg):
+            if variant == "orthosis" and jname == names.knee("r"):
+                continue  # the cables drive this knee
             spec.add_actuator(
                 name=names.motor(jname),
                 target=jname,
@@ -127,4 +159,175 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
                 ctrlrange=[-p.motor_limit_n_m, p.motor_limit_n_m],
                 ctrllimited=True,
             ).info = f"child.builder: sagittal moment at {jname} (inverse dynamics)"
+    if variant == "orthosis":
+        add_orthosis(spec, p)
     return spec
+
+
+def _beta() -> float:
+    return math.acos(1.0 / (1.0 + ANCHOR_OFFSET))
+
+
+def cable_rest_length_m(p: ChildParams, cable: str) -> float:
+    """Length of ``cable`` at the rest pose (knee 0, spool 0): its natural length L0.
+
+    Straight from the spool down to the pulley's tangent point (``cuff_height_m``), around
+    the pulley by its rest wrap angle w (:data:`REST_WRAP_RAD`), then on the tangent to the
+    end anchor at (1 + ANCHOR_OFFSET) r: L0 = h + r w + r sqrt((1 + ANCHOR_OFFSET)^2 - 1).
+    """
+    r = p.pulley_radius_m
+    tangent = r * math.sqrt((1.0 + ANCHOR_OFFSET) ** 2 - 1.0)
+    return p.cuff_height_m + r * REST_WRAP_RAD[cable] + tangent
+
+
+def add_orthosis(spec: mujoco.MjSpec, p: ChildParams) -> None:
+    """The cable-driven knee orthosis on the right knee ([child] Sec. V; geometry: choice).
+
+    A pulley of radius r (``pulley_radius_m``) on the knee flexion axis, fixed to the shank
+    side (body ``knee_r``, the child of joint L). Two stainless cables in two grooves: the
+    flexion cable comes down the posterior side of the thigh from its spool, wraps under the
+    pulley and is anchored on its anterior rim; the extension cable mirrors it (anterior
+    down, anchored posterior). Each cable leaves the pulley on a tangent, so its moment arm
+    about the knee is r at every angle (tested). Each spool (cable end at the motor) is a
+    mass on a slide along the thigh cuff, ``cuff_height_m`` above the knee, pulled by a
+    motor (pull only, ``cable_motor_limit_n``). The cable is a tension-only spring of
+    stiffness k = E A / L0 (A = pi d^2 / 4, L0 = :func:`cable_rest_length_m`): MuJoCo's
+    tendon spring with the dead band [0, L0], so it pulls when stretched beyond L0 and is
+    slack below. The knee has no motor in this variant: the cable tensions are the only
+    moments across it.
+    """
+    r, h = p.pulley_radius_m, p.cuff_height_m
+    knee_r, thigh = spec.body(names.body("L")), spec.body("thigh_r")
+    knee_z = -p.length_m("L_11")  # the knee axis in the thigh frame
+    a = math.sqrt(0.5)
+    knee_r.add_geom(
+        name=names.PULLEY,
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[r, 0.012, 0],
+        quat=[a, -a, 0.0, 0.0],  # cylinder axis along y, the knee axis
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+        rgba=[0.6, 0.6, 0.65, 0.6],
+    )
+    big = 1.0 + ANCHOR_OFFSET
+    for cable, side in zip(names.CABLES, (-1.0, 1.0), strict=True):
+        l0 = cable_rest_length_m(p, cable)
+        k = p.cable_ea_n / l0
+        y = GROOVE_Y_M[cable]
+        # Angles in the knee frame's x-z plane (x forward, z up): the flexion cable meets
+        # the pulley at the posterior point (pi) and wraps with increasing angle under it,
+        # the extension cable meets it anteriorly (0) and wraps with decreasing angle.
+        start, turn = (math.pi, 1.0) if side < 0 else (0.0, -1.0)
+        w = REST_WRAP_RAD[cable]
+        anchor = start + turn * (w + _beta())
+        mid = start + turn * w / 2.0
+        spool = thigh.add_body(name=names.spool_body(cable), pos=[side * r, y, knee_z + h])
+        spool.add_joint(
+            name=names.spool_joint(cable),
+            type=mujoco.mjtJoint.mjJNT_SLIDE,
+            axis=[0.0, 0.0, 1.0],
+            range=list(SPOOL_RANGE_M),
+            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            damping=p.spool_damping_n_s_per_m,
+        )
+        m = p.spool_mass_kg
+        spec_utils.set_inertia(spool, m, (0.0, 0.0, 0.0), (m * 1e-4,) * 3)
+        spool.add_site(name=f"{cable}_start", pos=[0.0, 0.0, 0.0], size=[0.004, 0, 0])
+        knee_r.add_site(
+            name=f"{cable}_end",
+            pos=[big * r * math.cos(anchor), y, big * r * math.sin(anchor)],
+            size=[0.003, 0, 0],
+        )
+        thigh.add_site(
+            name=f"{cable}_side",
+            pos=[2.0 * r * math.cos(mid), y, knee_z + 2.0 * r * math.sin(mid)],
+            size=[0.002, 0, 0],
+        )
+        ten = spec.add_tendon(
+            name=cable,
+            stiffness=k,
+            springlength=[0.0, l0],
+            width=0.0009,
+            rgba=[0.8, 0.8, 0.2, 1.0],
+        )
+        ten.info = f"child.builder: stainless cable d = {p.cable_d_m * 1e3:.3f} mm, k = E A / L0"
+        ten.wrap_site(f"{cable}_start")
+        ten.wrap_geom(names.PULLEY, f"{cable}_side")
+        ten.wrap_site(f"{cable}_end")
+        spec.add_actuator(
+            name=names.cable_motor(cable),
+            target=names.spool_joint(cable),
+            trntype=mujoco.mjtTrn.mjTRN_JOINT,
+            ctrlrange=[0.0, p.cable_motor_limit_n],
+            ctrllimited=True,
+        ).info = f"child.builder: motor pulling {cable} (N, pull only)"
+
+
+def add_prosthesis(spec: mujoco.MjSpec, p: ChildParams) -> None:
+    """The cam knee prosthesis on the right knee ([child] Sec. V; values: choice).
+
+    The knee (joint L) is unactuated. An absorber piston (body on the shank, slide along
+    the shank axis, + = compression) is coupled to the knee flexion theta by the cam: a
+    joint equality s = c1 theta + c2 theta^2. The slide carries the absorber's spring
+    (``absorber_stiffness_n_per_m``, rest at s = 0) and damper
+    (``absorber_damping_n_s_per_m``). The rest of the chain is a test rig: every joint but
+    the right hip and knee is held at 0 by a joint equality (left foot and leg, pelvis,
+    right ankle: a rigid prosthetic foot), and the right hip is a position servo
+    (``hip_servo_*``, force limit ``motor_limit_n_m``) that the ``thigh_servo`` controller
+    drives along Table I.
+    """
+    shank = spec.body(names.body("M"))
+    piston = shank.add_body(name=names.ABSORBER_BODY, pos=[0.0, 0.0, -0.05])
+    piston.add_joint(
+        name=names.ABSORBER,
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=[0.0, 0.0, 1.0],
+        stiffness=p.absorber_stiffness_n_per_m,
+        springref=0.0,
+        damping=p.absorber_damping_n_s_per_m,
+    )
+    m = p.absorber_mass_kg
+    spec_utils.set_inertia(piston, m, (0.0, 0.0, 0.0), (m * 1e-4,) * 3)
+    piston.add_geom(
+        name="absorber_body",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, -0.06],
+        size=[0.008, 0, 0],
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+        rgba=[0.3, 0.3, 0.3, 1.0],
+    )
+    solref = [LOCK_TIMECONST_S, 1.0]
+    cam = spec.add_equality(
+        name=names.CAM,
+        type=mujoco.mjtEq.mjEQ_JOINT,
+        name1=names.ABSORBER,
+        name2=names.knee("r"),
+        solref=solref,
+    )
+    cam.data[:5] = [0.0, p.cam_c1_m_per_rad, p.cam_c2_m_per_rad2, 0.0, 0.0]
+    for jname in names.JOINTS:
+        if jname in (names.hip("r"), names.knee("r")):
+            continue
+        eq = spec.add_equality(
+            name=names.lock(jname), type=mujoco.mjtEq.mjEQ_JOINT, name1=jname, solref=solref
+        )
+        eq.data[:5] = [0.0] * 5
+    lo, hi = JOINT_RANGE_DEG["hip_flexion"]
+    kp, kv = p.hip_servo_kp_n_m_per_rad, p.hip_servo_kv_n_m_s_per_rad
+    act = spec.add_actuator(
+        name=names.HIP_SERVO,
+        target=names.hip("r"),
+        trntype=mujoco.mjtTrn.mjTRN_JOINT,
+        ctrlrange=[math.radians(lo), math.radians(hi)],
+        ctrllimited=True,
+        forcerange=[-p.motor_limit_n_m, p.motor_limit_n_m],
+        forcelimited=True,
+        gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+        biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+    )
+    act.gainprm[0] = kp
+    act.biasprm[:3] = [0.0, -kp, -kv]
+    act.info = "child.builder: right-hip position servo (thigh driven along Table I)"

@@ -89,8 +89,164 @@ class TablePlayback(JointTrajectoryMotion):
         return qpos, qvel, qacc
 
 
+# --- Devices ------------------------------------------------------------------------------
+#: Central-difference step (s) of the spool trajectory's rates in the orthosis playback.
+SPOOL_FD_STEP_S = 1e-4
+
+
+def tendon_jacobian(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """Dense (ntendon, nv) tendon Jacobian dL/dq (MuJoCo stores it sparse)."""
+    dense = np.zeros((model.ntendon, model.nv))
+    mujoco.mju_sparse2dense(
+        dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
+    )
+    return dense
+
+
+class OrthosisSolve:
+    """Cable tensions and spool positions that make the orthosis cables drive the knee.
+
+    For a prescribed pose, rates and accelerations of the chain (spools at 0), ``mj_inverse``
+    plus the cables' passive force gives the generalized force tau the right knee needs;
+    nothing but the cables acts across that knee in the ``orthosis`` variant. The cable whose moment
+    arm has tau's sign carries T = tau / arm (arm = -dL/dq_knee from MuJoCo's tendon
+    Jacobian), the other one none (no pretension, choice). Its spool then sits where the
+    cable is stretched by T / k beyond its natural length: s = L0 + T / k - L(q, s = 0).
+    """
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        from biosim.systems.child import names
+
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.knee_dof = int(model.joint(names.knee("r")).dofadr[0])
+        self.spool_q = np.array(
+            [model.joint(names.spool_joint(c)).qposadr[0] for c in names.CABLES]
+        )
+        self.spool_v = np.array([model.joint(names.spool_joint(c)).dofadr[0] for c in names.CABLES])
+        self.tendons = np.array([model.tendon(c).id for c in names.CABLES])
+        self.l0 = model.tendon_lengthspring[self.tendons, 1].copy()
+        self.k = model.tendon_stiffness[self.tendons].copy()
+
+    def __call__(self, qpos: np.ndarray, qvel: np.ndarray, qacc: np.ndarray) -> tuple:
+        """``(tension (2,), spool position (2,), knee moment tau)`` at one state."""
+        m, d = self.model, self.data
+        d.qpos[:], d.qvel[:], d.qacc[:] = qpos, qvel, qacc
+        d.qpos[self.spool_q] = 0.0
+        d.qvel[self.spool_v] = 0.0
+        d.qacc[self.spool_v] = 0.0
+        mujoco.mj_inverse(m, d)
+        length = d.ten_length[self.tendons].copy()  # L(q, s = 0)
+        # The knee's whole need: what mj_inverse asks of actuators plus what the cable
+        # springs (the knee's only passive force) give at s = 0.
+        tau = float(d.qfrc_inverse[self.knee_dof] + d.qfrc_passive[self.knee_dof])
+        arm = -tendon_jacobian(m, d)[self.tendons, self.knee_dof]
+        tension = np.where(np.sign(arm) == np.sign(tau), abs(tau) / np.abs(arm), 0.0)
+        return tension, self.l0 + tension / self.k - length, tau
+
+
+class DevicePlayback(TablePlayback):
+    """:class:`TablePlayback` in the device variants (the ``table_playback`` entry).
+
+    ``orthosis``: the spools follow :class:`OrthosisSolve` (their rates by central
+    differences, :data:`SPOOL_FD_STEP_S`), so the cable springs supply the right knee's moment
+    and the spool motors pull them. ``prosthesis``: the rig's locked joints stay at 0 (only
+    the right hip and knee follow Table I) and the absorber follows the cam polynomial.
+    """
+
+    def __init__(self, cfg, params, variant, model) -> None:
+        from biosim.systems.child import names
+
+        super().__init__(cfg, params, variant, model)
+        self.variant = variant
+        if variant == "orthosis":
+            self.solve = OrthosisSolve(model)
+        else:
+            self.c1, self.c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
+            self.kq = int(model.joint(names.knee("r")).qposadr[0])
+            self.kv = int(model.joint(names.knee("r")).dofadr[0])
+            self.sq = int(model.joint(names.ABSORBER).qposadr[0])
+            self.sv = int(model.joint(names.ABSORBER).dofadr[0])
+            driven = {names.hip("r"), names.knee("r")}
+            self._locked = [
+                (int(model.joint(j).qposadr[0]), int(model.joint(j).dofadr[0]))
+                for j in self.playback.joints
+                if j not in driven
+            ]
+
+    def reset(self, model, data, rng) -> None:
+        super().reset(model, data, rng)
+        if self.variant == "prosthesis":
+            for qa, _ in self._locked:
+                self._offset[self._qadr.index(qa)] = 0.0
+
+    def _base(self, model, t):
+        qpos, qvel, qacc = (np.array(x) for x in super().prescribed_state(model, t))
+        if self.variant == "prosthesis":
+            for qa, va in self._locked:
+                qpos[qa] = qvel[va] = qacc[va] = 0.0
+            th, w, a = qpos[self.kq], qvel[self.kv], qacc[self.kv]
+            slope = self.c1 + 2.0 * self.c2 * th
+            qpos[self.sq] = self.c1 * th + self.c2 * th**2
+            qvel[self.sq] = slope * w
+            qacc[self.sv] = 2.0 * self.c2 * w**2 + slope * a
+        return qpos, qvel, qacc
+
+    def prescribed_state(self, model, t):
+        qpos, qvel, qacc = self._base(model, t)
+        if self.variant != "orthosis":
+            return qpos, qvel, qacc
+        h = SPOOL_FD_STEP_S
+        s = [self.solve(*self._base(model, t + k * h))[1] for k in (-1, 0, 1)]
+        qpos[self.solve.spool_q] = s[1]
+        qvel[self.solve.spool_v] = (s[2] - s[0]) / (2.0 * h)
+        qacc[self.solve.spool_v] = (s[2] - 2.0 * s[1] + s[0]) / h**2
+        return qpos, qvel, qacc
+
+
 def make_table_playback(
     cfg: TablePlaybackConfig, params: ChildParams, variant: str, model: mujoco.MjModel
 ) -> TablePlayback:
-    """``ControllerEntry.make`` of :class:`TablePlayback`."""
+    """``ControllerEntry.make`` of the playback: :class:`DevicePlayback` in the device variants."""
+    if variant in ("orthosis", "prosthesis"):
+        return DevicePlayback(cfg, params, variant, model)
     return TablePlayback(cfg, params, variant, model)
+
+
+@params_dataclass
+class ThighServoConfig:
+    """The prosthesis swing run: the right-hip servo's target follows Table I's hip.
+
+    Attributes:
+        period_s: gait-cycle period; 0 (default) uses the age rule (choice).
+    """
+
+    period_s: Period = 0.0
+
+    def __post_init__(self) -> None:
+        if 0.0 < self.period_s < 0.2:
+            raise ValueError(f"period_s={self.period_s!r}: 0 (age rule) or at least 0.2 s")
+
+
+class ThighServo:
+    """Forward controller of the ``prosthesis`` variant: ctrl = Table I's right-hip angle."""
+
+    def __init__(self, cfg: ThighServoConfig, params: ChildParams, variant: str) -> None:
+        if variant != "prosthesis":
+            raise ValueError(f"thigh_servo drives the prosthesis rig, not variant {variant!r}")
+        period = cfg.period_s if cfg.period_s > 0 else cycle_period_s(params.age_years)
+        self.playback = Playback(params.age_years, period)
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        self._ctrl = np.zeros(model.nu)
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        self._ctrl[0] = self.playback(float(data.time))[0][0]
+        return self._ctrl
+
+
+def make_thigh_servo(
+    cfg: ThighServoConfig, params: ChildParams, variant: str, model: mujoco.MjModel
+) -> ThighServo:
+    """``ControllerEntry.make`` of :class:`ThighServo`."""
+    return ThighServo(cfg, params, variant)

@@ -122,3 +122,38 @@ def motor(joint_name: str) -> str:
 def end_site(body_name: str) -> str:
     """Site at the distal end of a body's link (the next joint's point)."""
     return f"{body_name}_end"
+
+
+# --- Devices on the right knee (README "Devices") ---------------------------------------
+#: Orthosis: the pulley on the knee axis (a wrapping cylinder on ``knee_r``), the two cables
+#: (spatial tendons), their spools (slide joints on the thigh cuff) and the cable motors.
+PULLEY = "orthosis_pulley"
+CABLES = ("cable_flexion", "cable_extension")
+
+
+def spool_body(cable: str) -> str:
+    """Body at the motor end of ``cable`` (slides along the thigh)."""
+    return f"{cable}_spool"
+
+
+def spool_joint(cable: str) -> str:
+    """Slide joint of ``cable``'s spool (m, + = cable paid in by the motor: tension up)."""
+    return f"{cable}_spool_slide"
+
+
+def cable_motor(cable: str) -> str:
+    """Motor pulling ``cable``'s spool (N, pull only)."""
+    return f"{cable}_motor"
+
+
+#: Prosthesis: absorber piston body and slide (m, + = compression), the cam coupling
+#: (a joint equality), the rig locks and the right-hip position servo.
+ABSORBER_BODY = "absorber_piston"
+ABSORBER = "absorber_slide"
+CAM = "cam_coupling"
+HIP_SERVO = "hip_flexion_r_servo"
+
+
+def lock(joint_name: str) -> str:
+    """Joint equality holding ``joint_name`` at 0 in the prosthesis rig."""
+    return f"{joint_name}_lock"

@@ -105,6 +105,19 @@ def _age_fraction(age: int) -> float:
     return (age - 4) / 3.0
 
 
+#: [child] Sec. V: peak orthosis cable force (N) per age; the 7-year cable is 1.75 mm.
+CABLE_PEAK_PAPER_N = {4: 68.75, 7: 112.5}
+CABLE_DIAMETER_7Y_M = 1.75e-3
+
+
+def cable_diameter_m(age: int) -> float:
+    """Orthosis cable diameter: 1.75 mm at 7 y ([child] Sec. V); at 4 y the paper says only
+    "smaller": choice, the equal-stress size 1.75 mm x sqrt(68.75 / 112.5) = 1.368 mm (the
+    paper's peak forces then stress both cables to 46.8 MPa); linear in age in between."""
+    d4 = CABLE_DIAMETER_7Y_M * math.sqrt(CABLE_PEAK_PAPER_N[4] / CABLE_PEAK_PAPER_N[7])
+    return d4 + _age_fraction(age) * (CABLE_DIAMETER_7Y_M - d4)
+
+
 def body_mass_kg(age: int) -> float:
     """Body mass of the age segment: linear from 21 kg (4 y) to 36 kg (7 y) (choice)."""
     lo, hi = MASS_RANGE_KG
@@ -140,6 +153,24 @@ class ChildParams:
             7 y). The prescribed playback reports the unclipped least-squares moments; the
             stance-leg moments exceed this limit (README "Checks").
         gravity_m_per_s2: g.
+        cable_diameter_m: orthosis cable diameter; 0 (default) = the age rule of
+            :func:`cable_diameter_m` (1.75 mm at 7 y, [child] Sec. V; 1.37 mm at 4 y, choice).
+        steel_modulus_pa: Young's modulus of the stainless cable (choice: 193 GPa, AISI 304/316).
+        pulley_radius_m: orthosis pulley on the knee axis, the cables' moment arm (choice).
+        cuff_height_m: thigh-cuff cable guide (the spools) above the knee axis (choice).
+        spool_mass_kg: the cable end at each motor (spool + reflected rotor inertia, as a
+            mass on a slide along the thigh; choice).
+        spool_damping_n_s_per_m: viscous friction of each spool slide (choice).
+        cable_motor_limit_n: pull limit of each cable motor (choice: about the minimum
+            breaking load of a 1.75 mm 7x7 stainless rope, 2 kN).
+        cam_c1_m_per_rad, cam_c2_m_per_rad2: prosthesis cam profile, absorber stroke
+            s = c1 theta + c2 theta^2 of knee flexion theta (choice).
+        absorber_stiffness_n_per_m, absorber_damping_n_s_per_m: the shock absorber's return
+            spring and viscous damper on the stroke (choice, a small FESTO-class absorber).
+        absorber_mass_kg: the absorber piston on its slide (choice).
+        extension_stop_deg: the prosthetic knee's extension stop (joint range lower end).
+        hip_servo_kp_n_m_per_rad, hip_servo_kv_n_m_s_per_rad: the prosthesis run's right-hip
+            position servo (force limit ``motor_limit_n_m``; choice).
     """
 
     age_years: Age = 4
@@ -149,6 +180,21 @@ class ChildParams:
     marker_mass_kg: bounded(1e-9, 1e-2) = 1e-5
     motor_limit_n_m: bounded(1.0, 1e4) = 300.0
     gravity_m_per_s2: bounded(1e-3, 1e3) = 9.81
+    cable_diameter_m: bounded(0.0, 0.01) = 0.0
+    steel_modulus_pa: bounded(1e9, 1e12) = 193e9
+    pulley_radius_m: bounded(0.005, 0.1) = 0.03
+    cuff_height_m: bounded(0.02, 0.2) = 0.10
+    spool_mass_kg: bounded(1e-3, 10.0) = 1.0
+    spool_damping_n_s_per_m: bounded(0.0, 1e4) = 200.0
+    cable_motor_limit_n: bounded(1.0, 1e5) = 2000.0
+    cam_c1_m_per_rad: bounded(0.0, 0.1) = 0.01
+    cam_c2_m_per_rad2: bounded(-0.1, 0.1) = 0.004
+    absorber_stiffness_n_per_m: bounded(0.0, 1e6) = 2.0e4
+    absorber_damping_n_s_per_m: bounded(0.0, 1e5) = 3000.0
+    absorber_mass_kg: bounded(1e-3, 5.0) = 0.5
+    extension_stop_deg: bounded(-15.0, 10.0) = 0.0
+    hip_servo_kp_n_m_per_rad: bounded(1.0, 1e5) = 3000.0
+    hip_servo_kv_n_m_s_per_rad: bounded(0.0, 1e4) = 30.0
 
     @property
     def body_mass_kg(self) -> float:
@@ -159,6 +205,18 @@ class ChildParams:
     def height_m(self) -> float:
         """Subject stature (m); used only to scale the table (lengths are the paper's)."""
         return height_m(self.age_years)
+
+    @property
+    def cable_d_m(self) -> float:
+        """Orthosis cable diameter in use (m)."""
+        return (
+            self.cable_diameter_m if self.cable_diameter_m > 0 else cable_diameter_m(self.age_years)
+        )
+
+    @property
+    def cable_ea_n(self) -> float:
+        """Axial rigidity E A of one cable (N), A = pi d^2 / 4."""
+        return self.steel_modulus_pa * math.pi * self.cable_d_m**2 / 4.0
 
     def length_m(self, name: str) -> float:
         """Segment length ``name`` (``"L_3"``) in metres."""

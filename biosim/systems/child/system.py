@@ -24,7 +24,7 @@ from biosim.systems.child.controllers import (
     period_of,
     playback_of,
 )
-from biosim.systems.child.params import ChildInitialState, ChildParams
+from biosim.systems.child.params import CABLE_PEAK_PAPER_N, ChildInitialState, ChildParams
 from biosim.systems.child.reference import gait_table, table_range_deg
 
 #: [child] Figs. 17-18: knee connection force (y component) in swing, N.
@@ -56,9 +56,27 @@ def initialize(
     initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     pb = playback_of(TablePlaybackConfig(), params)
     q, qd, _ = pb(0.0)
+    # The prosthesis rig moves only the right hip and knee; the rest is locked at 0.
+    moving = (names.hip("r"), names.knee("r")) if variant == "prosthesis" else pb.joints
     for k, j in enumerate(pb.joints):
-        data.qpos[model.joint(j).qposadr[0]] = q[k] + math.radians(initial.offset_deg)
-        data.qvel[model.joint(j).dofadr[0]] = qd[k]
+        if j in moving:
+            data.qpos[model.joint(j).qposadr[0]] = q[k] + math.radians(initial.offset_deg)
+            data.qvel[model.joint(j).dofadr[0]] = qd[k]
+    if variant == "prosthesis":
+        th = data.qpos[model.joint(names.knee("r")).qposadr[0]]
+        w = data.qvel[model.joint(names.knee("r")).dofadr[0]]
+        c1, c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
+        data.qpos[model.joint(names.ABSORBER).qposadr[0]] = c1 * th + c2 * th**2
+        data.qvel[model.joint(names.ABSORBER).dofadr[0]] = (c1 + 2.0 * c2 * th) * w
+    if variant == "orthosis":
+        # Spools where both cables are just taut (zero tension) at the initial pose.
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_tendon(model, data)
+        for c in names.CABLES:
+            t = model.tendon(c).id
+            slack = model.tendon_lengthspring[t, 1] - data.ten_length[t]
+            data.qpos[model.joint(names.spool_joint(c)).qposadr[0]] = slack
 
 
 def signals(model: mujoco.MjModel, params: ChildParams, variant: str) -> dict[str, Any]:
@@ -210,8 +228,157 @@ def _force_stats(run: RunData, letter: str, window: np.ndarray) -> dict[str, flo
     }
 
 
+def cable_tensions(run: RunData) -> np.ndarray:
+    """(n, 2) tension of the flexion and extension cables (N): k max(L - L0, 0) from the
+    recorded state's tendon lengths (the cable springs' force)."""
+    m = run.model
+    ids = [m.tendon(c).id for c in names.CABLES]
+    d = mujoco.MjData(m)
+    out = np.zeros((len(run.time), 2))
+    for i in range(len(run.time)):
+        d.qpos[:] = run.arrays["qpos"][i]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_tendon(m, d)
+        stretch = d.ten_length[ids] - m.tendon_lengthspring[ids, 1]
+        out[i] = m.tendon_stiffness[ids] * np.maximum(stretch, 0.0)
+    return out
+
+
+#: Prosthesis swing: the knee amplitude is taken over the last full cycle of the run.
+AMPLITUDE_PAPER_DEG = 63.0
+
+
+def _last_cycle(run: RunData, period: float) -> np.ndarray:
+    t = run.time
+    return t >= t[-1] - period + 1e-12
+
+
+def prosthesis_energy(run: RunData) -> dict[str, float]:
+    """Energy balance of a forward prosthesis run: servo work, constraint work, absorber
+    dissipation, and the change of kinetic + potential (gravity and absorber spring) energy.
+
+    Every term is integrated by the trapezoid rule over the recorded samples from recorded
+    generalized forces and velocities (the replay's ``mj_forward``):
+    W_servo = int tau_servo qdot_hip, W_constraint = int qfrc_constraint . qvel,
+    D = int c s_dot^2; balance = W_servo + W_constraint - D - dE (0 for an exact run).
+    """
+    m = run.model
+    d = mujoco.MjData(m)
+    m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
+    hip = m.joint(names.hip("r")).dofadr[0]
+    sv = m.joint(names.ABSORBER).dofadr[0]
+    n = len(run.time)
+    p_servo, p_con, p_damp, energy = (np.zeros(n) for _ in range(4))
+    for i in range(n):
+        d.qpos[:], d.qvel[:] = run.arrays["qpos"][i], run.arrays["qvel"][i]
+        d.ctrl[:] = run.arrays["ctrl"][i]
+        d.time = float(run.time[i])
+        mujoco.mj_forward(m, d)
+        p_servo[i] = d.actuator_force[0] * d.qvel[hip]
+        p_con[i] = float(d.qfrc_constraint @ d.qvel)
+        p_damp[i] = m.dof_damping[sv] * d.qvel[sv] ** 2
+        energy[i] = d.energy[0] + d.energy[1]
+    m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_ENERGY)
+    t = run.time
+    w_servo = float(np.trapezoid(p_servo, t))
+    w_con = float(np.trapezoid(p_con, t))
+    dissipated = float(np.trapezoid(p_damp, t))
+    de = float(energy[-1] - energy[0])
+    return {
+        "servo_work_j": w_servo,
+        "constraint_work_j": w_con,
+        "absorber_dissipated_j": dissipated,
+        "delta_energy_j": de,
+        "balance_j": w_servo + w_con - dissipated - de,
+        "servo_abs_work_j": float(np.trapezoid(np.abs(p_servo), t)),
+    }
+
+
+def prosthesis_metrics(run: RunData) -> dict[str, Any]:
+    """Forward prosthesis swing: knee amplitude per cycle, cam residual, hip tracking, energy."""
+    p = run.params
+    cfg = run.config.controller
+    period = cfg.period_s if cfg.period_s > 0 else period_of(TablePlaybackConfig(), p)
+    knee = _deg(run, names.knee("r"))
+    hip = _deg(run, names.hip("r"))
+    s = run.qpos_of(names.ABSORBER)
+    th = np.radians(knee)
+    cam = s - (p.cam_c1_m_per_rad * th + p.cam_c2_m_per_rad2 * th**2)
+    ref = np.degrees(np.array([playback_of(TablePlaybackConfig(period_s=period), p)(t)[0][0]
+                               for t in run.time]))  # fmt: skip
+    out: dict[str, Any] = {"age_years": p.age_years, "period_s": period}
+    last = _last_cycle(run, period)
+    if run.time[-1] - run.time[0] >= period:
+        out["knee_amplitude_deg"] = float(knee[last].max() - knee[last].min())
+        out["knee_max_deg"] = float(knee[last].max())
+        out["knee_min_deg"] = float(knee[last].min())
+        out["table1_knee_range_deg"] = table_range_deg(p.age_years)["knee"]
+        cycles = []
+        t0 = run.time[0]
+        k = 0
+        while t0 + (k + 1) * period <= run.time[-1] + 1e-9:
+            w = (run.time >= t0 + k * period) & (run.time < t0 + (k + 1) * period)
+            cycles.append(float(knee[w].max() - knee[w].min()))
+            k += 1
+        out["knee_amplitude_per_cycle_deg"] = cycles
+    else:
+        out["not_applicable"] = {"knee_amplitude_deg": "the run is shorter than one cycle"}
+    out["cam_residual_max_m"] = float(np.abs(cam).max())
+    out["absorber_stroke_m"] = float(s.max() - s.min())
+    out["hip_tracking_max_error_deg"] = float(np.abs(hip - ref).max())
+    out["hip_servo_peak_n_m"] = float(np.abs(run.arrays["actuator_force"][:, 0]).max())
+    out["energy"] = prosthesis_energy(run)
+    out["energy"]["balance_rel"] = out["energy"]["balance_j"] / max(
+        out["energy"]["servo_abs_work_j"], 1e-12
+    )
+    return out
+
+
+def orthosis_metrics(run: RunData) -> dict[str, float]:
+    """Orthosis playback: cable tensions over the run, motor forces, what the cables leave
+    of the knee moment (``qfrc_residual`` at the right knee, 0 when the cables drive it)."""
+    m, p = run.model, run.params
+    tension = cable_tensions(run)
+    motors = [m.actuator(names.cable_motor(c)).id for c in names.CABLES]
+    kd = m.joint(names.knee("r")).dofadr[0]
+    u = run.arrays["actuator_force"][:, motors]
+    area = math.pi * p.cable_d_m**2 / 4.0
+    peak = float(tension.max())
+    phase = _right_phase(run)
+    swing = (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+    return {
+        "cable_diameter_mm": p.cable_d_m * 1e3,
+        "cable_stiffness_n_per_m": [
+            float(m.tendon_stiffness[m.tendon(c).id]) for c in names.CABLES
+        ],
+        "cable_peak_n": peak,
+        "flexion_cable_peak_n": float(tension[:, 0].max()),
+        "extension_cable_peak_n": float(tension[:, 1].max()),
+        "cable_peak_swing_n": float(tension[swing].max()) if swing.any() else math.nan,
+        "cable_peak_stress_mpa": peak / area * 1e-6,
+        "cable_peak_stretch_mm": float(
+            (tension / m.tendon_stiffness[[m.tendon(c).id for c in names.CABLES]]).max() * 1e3
+        ),
+        "motor_peak_n": float(np.abs(u).max()),
+        "motor_limit_n": p.cable_motor_limit_n,
+        "knee_residual_max_n_m": float(np.abs(run.arrays["qfrc_residual"][:, kd]).max()),
+        "knee_moment_peak_n_m": float(
+            np.abs(tension[:, 0] - tension[:, 1]).max() * p.pulley_radius_m
+        ),
+    }
+
+
 def metrics(run: RunData) -> dict[str, Any]:
-    """Table I playback: ranges, table points, connection forces, balance, two methods."""
+    """Table I playback: ranges, table points, connection forces, balance, two methods.
+    The device variants add (orthosis) or report instead (prosthesis) their own metrics."""
+    if run.config.variant == "prosthesis":
+        if run.config.controller_name == "thigh_servo":
+            return prosthesis_metrics(run)
+        return {
+            "age_years": run.params.age_years,
+            "period_s": period_of(run.config.controller, run.params),
+        }
     p = run.params
     m = run.model
     out: dict[str, Any] = {
@@ -255,17 +422,28 @@ def metrics(run: RunData) -> dict[str, Any]:
         j: float(np.abs(moments[:, m.actuator(names.motor(j)).id]).max())
         for leg in ("r", "l")
         for j in names.sagittal(leg)
+        if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, names.motor(j)) >= 0
     }
     out["locked_joint_moment_peak_n_m"] = float(np.abs(run.arrays["qfrc_residual"]).max())
     out["reaction_balance_rel_error"] = reaction_balance(run)
     out["paper_method"] = paper_method_error(run)
+    if run.config.variant == "orthosis":
+        out["orthosis"] = orthosis_metrics(run)
     if why:
         out["not_applicable"] = why
     return out
 
 
 def _is_playback(cfg: Any) -> bool:
-    return cfg.controller_name == "table_playback"
+    return cfg.controller_name == "table_playback" and cfg.variant != "prosthesis"
+
+
+def _is_orthosis(cfg: Any) -> bool:
+    return _is_playback(cfg) and cfg.variant == "orthosis"
+
+
+def _is_prosthesis_swing(cfg: Any) -> bool:
+    return cfg.variant == "prosthesis" and cfg.controller_name == "thigh_servo"
 
 
 def _range_check(col: str) -> PaperCheck:
@@ -297,6 +475,32 @@ def _force_check(name: str, key: str, what: str) -> PaperCheck:
         applies=lambda cfg: _is_playback(cfg) and cfg.params.age_years in KNEE_FORCE_PAPER_N,
     )
 
+
+DEVICE_CHECKS = (
+    PaperCheck(
+        name="orthosis_cable_peak",
+        source="[child] Sec. V, Figs. 22-23 (peak cable force, MSC Adams)",
+        description="peak cable tension over the run (k max(L - L0, 0), both cables)",
+        unit="N",
+        tolerance=0.35,
+        kind="report",
+        metric="orthosis.cable_peak_n",
+        expected=lambda run: CABLE_PEAK_PAPER_N[run.params.age_years],
+        applies=lambda cfg: _is_orthosis(cfg) and cfg.params.age_years in CABLE_PEAK_PAPER_N,
+    ),
+    PaperCheck(
+        name="orthosis_cables_drive_knee",
+        source="[child] Sec. V (the cable-driven orthosis moves the knee; derived)",
+        description="max knee moment the cables leave to no actuator (qfrc_residual, knee)",
+        unit="N m",
+        paper_value=0.0,
+        tolerance=1e-6,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="orthosis.knee_residual_max_n_m",
+        applies=_is_orthosis,
+    ),
+)
 
 PAPER_CHECKS = (
     PaperCheck(
@@ -338,6 +542,7 @@ PAPER_CHECKS = (
         metric="paper_method.knee_rel",
         applies=_is_playback,
     ),
+    *DEVICE_CHECKS,
 )
 
 
@@ -358,7 +563,23 @@ COMPARISON_CHECKS = (
         measure=lambda a, b: (
             b["results"]["knee_force"]["peak_n"] / a["results"]["knee_force"]["peak_n"]
         ),
-        applies=lambda a, b: _ages(a, b) == (4, 7),
+        applies=lambda a, b: _ages(a, b) == (4, 7) and a.get("variant") != "prosthesis",
+    ),
+    ComparisonCheck(
+        name="orthosis_cable_ratio_7y_over_4y",
+        source="[child] Sec. V (112.5 N / 68.75 N, derived)",
+        description="peak cable tension of the 7-year orthosis run / the 4-year run",
+        unit="-",
+        paper_value=CABLE_PEAK_PAPER_N[7] / CABLE_PEAK_PAPER_N[4],
+        tolerance=0.4,
+        tolerance_kind="abs",
+        kind="report",
+        measure=lambda a, b: (
+            b["results"]["orthosis"]["cable_peak_n"] / a["results"]["orthosis"]["cable_peak_n"]
+        ),
+        applies=lambda a, b: (
+            _ages(a, b) == (4, 7) and a.get("variant") == b.get("variant") == "orthosis"
+        ),
     ),
 )
 

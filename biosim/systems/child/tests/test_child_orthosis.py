@@ -1,0 +1,63 @@
+"""The cable knee orthosis ([child] Sec. V): cable stiffness, pulley arm, cable tension."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from biosim.config import resolve
+from biosim.runner import run_experiment
+from biosim.systems.child import names
+from biosim.systems.child.builder import build
+from biosim.systems.child.controllers import tendon_jacobian
+from biosim.systems.child.params import ChildParams
+from biosim.systems.child.system import cable_tensions
+
+
+@pytest.mark.parametrize(("age", "d_mm"), [(4, 1.75 * math.sqrt(68.75 / 112.5)), (7, 1.75)])
+def test_cable_stiffness_is_ea_over_rest_length(age: int, d_mm: float) -> None:
+    m = build(ChildParams(age_years=age), "orthosis").compile()
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)  # rest pose: knee 0, spools 0
+    for c in names.CABLES:
+        t = m.tendon(c).id
+        l0 = d.ten_length[t]
+        assert m.tendon_lengthspring[t, 1] == pytest.approx(l0, rel=1e-12)
+        k = 193e9 * math.pi * (d_mm * 1e-3) ** 2 / 4.0 / l0
+        assert m.tendon_stiffness[t] == pytest.approx(k, rel=1e-9)
+
+
+def test_pulley_moment_arm_is_the_radius_over_the_knee_range() -> None:
+    p = ChildParams()
+    m = build(p, "orthosis").compile()
+    d = mujoco.MjData(m)
+    kq, kd = m.joint(names.knee("r")).qposadr[0], m.joint(names.knee("r")).dofadr[0]
+    for deg in np.arange(-15.0, 140.1, 5.0):
+        d.qpos[:] = 0.0
+        d.qpos[kq] = math.radians(deg)
+        mujoco.mj_forward(m, d)
+        arm = -tendon_jacobian(m, d)[[m.tendon(c).id for c in names.CABLES], kd]
+        np.testing.assert_allclose(arm, [p.pulley_radius_m, -p.pulley_radius_m], atol=1e-9)
+
+
+def test_cable_tension_times_arm_is_the_healthy_knee_moment() -> None:
+    def run(variant: str):
+        cfg = {"system": "child", "variant": variant, "params": {"age_years": 4}}
+        return run_experiment(resolve(cfg | {"sim": {"duration_s": 0.3}}), write=False).run
+
+    healthy, orth = run("fixed_foot"), run("orthosis")
+    knee = healthy.arrays["actuator_force"][
+        :, healthy.model.actuator(names.motor("knee_angle_r")).id
+    ]
+    tension = cable_tensions(orth)
+    r = orth.params.pulley_radius_m
+    np.testing.assert_allclose(
+        (tension[:, 0] - tension[:, 1]) * r, knee, atol=1e-6 * abs(knee).max()
+    )
+    assert np.all(tension.min(axis=1) < 1e-6)  # one cable at a time (no pretension)
+    assert abs(knee).max() > 1.0
+    kd = orth.model.joint(names.knee("r")).dofadr[0]
+    assert np.abs(orth.arrays["qfrc_residual"][:, kd]).max() < 1e-6

@@ -1,0 +1,1 @@
+"""34-DOF human body with a powered hip-knee orthosis and a passive AFO ([human34])."""

@@ -1,0 +1,280 @@
+"""Controllers of the human model, with their config dataclasses.
+
+* ``lqr_stand`` (forward simulation, the default): quiet standing under the orthosis. The
+  AFO springs (2 x 115 N m/rad at the ankles) are far weaker than the gravitational toppling
+  stiffness m g h (about 618 N x 0.95 m = 590 N m/rad), so the ankles alone cannot hold the
+  body up: balance comes from the hips and trunk (a hip strategy). One discrete LQR on the
+  linearised whole-body dynamics with the feet in contact (MuJoCo finite differences around
+  the upright equilibrium, computed at reset) gives the torques of the 8 orthosis motors
+  and the 20 upper-body servos (the user's voluntary trunk, neck and arms); every torque is
+  clipped to its actuator's limit (README "Standing").
+* ``gait_playback`` (prescribed motion, :mod:`biosim.core.inverse`): both legs follow the
+  [perry] normal-gait hip/knee/ankle angles (``data/normal_gait_perry.csv``) through a
+  periodic spline, the left leg half a cycle after the right, the arms the table's
+  shoulder/elbow columns; the pelvis moves forward at ``speed_m_s``, level, at its standing
+  height. Inverse dynamics at every sample gives the orthosis moments, the AFO residual and
+  the pelvis residual wrench.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import mujoco
+import numpy as np
+import scipy.linalg
+
+from biosim.common.gait import GaitTable, GaitTrajectory, other_leg
+from biosim.core.inverse import JointTrajectoryMotion, actuator_solution
+from biosim.core.schema import bounded, params_dataclass
+from biosim.systems.human import names
+from biosim.systems.human.params import HumanParams
+
+#: Equilibrium-height search of ``lqr_stand``: offsets of the pelvis height (m) tried.
+HEIGHT_SEARCH_M = (-0.006, 0.002, 801)
+#: Finite-difference step of the linearisation.
+FD_EPS = 1e-6
+
+
+@params_dataclass
+class LqrStandConfig:
+    """LQR standing balance (module docstring). Costs are on normalised units: joint angle
+    errors in rad, COM error in m, torques as fractions of their actuator's limit.
+
+    Attributes:
+        com_weight: cost on the horizontal whole-body COM offset from the centre of the feet.
+        leg_joint_weight: cost on the 14 leg joint angles.
+        upper_joint_weight: cost on the 20 trunk, neck and arm angles (posture holding).
+        velocity_weight: cost on every generalised velocity.
+        torque_weight: cost on every normalised torque.
+        upper_torque_weight: extra factor on the upper-body servos' torque cost.
+    """
+
+    com_weight: bounded(0.0, 1e8) = 1e4
+    leg_joint_weight: bounded(0.0, 1e6) = 10.0
+    upper_joint_weight: bounded(0.0, 1e6) = 10.0
+    velocity_weight: bounded(0.0, 1e6) = 0.1
+    torque_weight: bounded(1e-6, 1e6) = 1.0
+    upper_torque_weight: bounded(1e-3, 1e3) = 1.0
+
+
+def upright_qpos(model: mujoco.MjModel, pelvis_z: float, x: float = 0.0) -> np.ndarray:
+    """The zero pose with the pelvis COM at ``(x, 0, pelvis_z)``, level."""
+    q = model.qpos0.copy()
+    q[0:3] = (x, 0.0, pelvis_z)
+    q[3:7] = (1.0, 0.0, 0.0, 0.0)
+    return q
+
+
+def equilibrium_height(model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray) -> float:
+    """Pelvis height at which the feet's soft contacts carry the body at rest (the vertical
+    generalised force ``mj_inverse`` needs is smallest)."""
+    lo, hi, n = HEIGHT_SEARCH_M
+    z0 = q[2]
+    best, best_z = np.inf, z0
+    for dz in np.linspace(lo, hi, n):
+        data.qpos[:] = q
+        data.qpos[2] = z0 + dz
+        data.qvel[:] = 0.0
+        data.qacc[:] = 0.0
+        mujoco.mj_inverse(model, data)
+        f = abs(data.qfrc_inverse[2])
+        if f < best:
+            best, best_z = f, z0 + dz
+    return best_z
+
+
+#: Newton iterations of :func:`static_equilibrium` and its convergence threshold (N or N m).
+EQ_ITERATIONS = 30
+EQ_TOL = 1e-6
+
+
+def _unactuated_residual(model, data, q, dofs) -> np.ndarray:
+    data.qpos[:] = q
+    data.qvel[:] = 0.0
+    data.qacc[:] = 0.0
+    mujoco.mj_inverse(model, data)
+    return data.qfrc_inverse[dofs].copy()
+
+
+def static_equilibrium(model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray) -> np.ndarray:
+    """The standing pose near ``q`` in which the unactuated coordinates need no force.
+
+    Newton on 9 coordinates (pelvis height, roll and pitch; both ankles, subtalars and MTPs)
+    so that ``mj_inverse`` at rest needs zero vertical force and zero roll/pitch moment at
+    the free joint and zero moment at the six ankle/subtalar joints beyond their AFO
+    springs: the feet's soft contacts then carry the weight with the COP under the COM, and
+    the actuated joints' torques (``actuator_solution``) are an exact equilibrium.
+    """
+    q = q.copy()
+    q[2] = equilibrium_height(model, data, q)
+    afo = [model.joint(j).dofadr[0] for s in names.SIDES for j in names.afo_joints(s)]
+    dofs = np.array([2, 3, 4, *afo])
+    dq = np.zeros(model.nv)
+    for _ in range(EQ_ITERATIONS):
+        r = _unactuated_residual(model, data, q, dofs)
+        if np.abs(r).max() < EQ_TOL:
+            break
+        jac = np.zeros((len(dofs), len(dofs)))
+        for k, d in enumerate(dofs):
+            dq[:] = 0.0
+            dq[d] = 1e-7
+            qk = q.copy()
+            mujoco.mj_integratePos(model, qk, dq, 1.0)
+            jac[:, k] = (_unactuated_residual(model, data, qk, dofs) - r) / 1e-7
+        step = np.zeros(model.nv)
+        step[dofs] = -np.linalg.lstsq(jac, r, rcond=None)[0]
+        mujoco.mj_integratePos(model, q, step, 1.0)
+    return q
+
+
+class LqrStand:
+    """Whole-body LQR around the upright equilibrium (module docstring)."""
+
+    def __init__(self, cfg: LqrStandConfig, params: HumanParams, model: mujoco.MjModel) -> None:
+        self.cfg = cfg
+        self.params = params
+        self._lim = model.actuator_ctrlrange[:, 1].copy()
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        """Find the equilibrium, linearise, solve the Riccati equation."""
+        cfg = self.cfg
+        work = mujoco.MjData(model)
+        q0 = upright_qpos(model, self.params.standing_pelvis_height_m, float(data.qpos[0]))
+        q0 = static_equilibrium(model, work, q0)
+        work.qpos[:] = q0
+        work.qvel[:] = 0.0
+        work.qacc[:] = 0.0
+        mujoco.mj_inverse(model, work)
+        ctrl0, _ = actuator_solution(model, work)
+        self.ctrl0 = np.clip(ctrl0, -self._lim, self._lim)
+        self.q0 = q0
+        nv, nu = model.nv, model.nu
+        work.ctrl[:] = self.ctrl0
+        mujoco.mj_forward(model, work)
+        a = np.zeros((2 * nv, 2 * nv))
+        b = np.zeros((2 * nv, nu))
+        mujoco.mjd_transitionFD(model, work, FD_EPS, True, a, b, None, None)
+        # COM offset from the mid-point of the two feet (horizontal).
+        jc = np.zeros((3, nv))
+        mujoco.mj_jacSubtreeCom(model, work, jc, model.body(names.ROOT).id)
+        jf = np.zeros((3, nv))
+        for s in names.SIDES:
+            jp = np.zeros((3, nv))
+            mujoco.mj_jacBodyCom(model, work, jp, None, model.body(names.body("foot", s)).id)
+            jf += 0.5 * jp
+        jb = (jc - jf)[:2]
+        qpos_cost = cfg.com_weight * jb.T @ jb
+        for j in names.JOINTS:
+            w = (
+                cfg.leg_joint_weight
+                if j in names.leg_joints("r") + names.leg_joints("l")
+                else (cfg.upper_joint_weight)
+            )
+            d = model.joint(j).dofadr[0]
+            qpos_cost[d, d] += w
+        qpos_cost[:6, :6] += np.eye(6) * 1e-3  # regularise the free joint
+        q_cost = np.block(
+            [
+                [qpos_cost, np.zeros((nv, nv))],
+                [np.zeros((nv, nv)), cfg.velocity_weight * np.eye(nv)],
+            ]
+        )
+        r_diag = cfg.torque_weight / self._lim**2
+        upper = np.array([model.actuator(i).name.startswith("servo_") for i in range(nu)])
+        r_diag[upper] *= cfg.upper_torque_weight
+        r_cost = np.diag(r_diag)
+        p = scipy.linalg.solve_discrete_are(a, b, q_cost, r_cost)
+        self.gain = np.linalg.solve(r_cost + b.T @ p @ b, b.T @ p @ a)
+        self._dq = np.zeros(nv)
+        self._x = np.zeros(2 * nv)
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        mujoco.mj_differentiatePos(model, self._dq, 1.0, self.q0, data.qpos)
+        self._x[: model.nv] = self._dq
+        self._x[model.nv :] = data.qvel
+        u = self.ctrl0 - self.gain @ self._x
+        return np.clip(u, -self._lim, self._lim)
+
+
+def make_lqr_stand(
+    cfg: LqrStandConfig, params: HumanParams, variant: str, model: mujoco.MjModel
+) -> LqrStand:
+    """``ControllerEntry.make`` of :class:`LqrStand`."""
+    return LqrStand(cfg, params, model)
+
+
+# --- walking playback (prescribed motion) -------------------------------------------------
+#: Gait-table column -> model joint base name (sign +1: the table's conventions are
+#: OpenSim's: hip and knee flexion +, ankle dorsiflexion +, shoulder flexion +, elbow flexion +).
+GAIT_COLUMNS = {"hip": "hip_flexion", "knee": "knee_angle", "ankle": "ankle_angle",
+                "shoulder": "arm_flex", "elbow": "elbow_flex"}  # fmt: skip
+
+
+def gait_table() -> GaitTable:
+    """[perry] normal-gait angles (``data/normal_gait_perry.csv``)."""
+    text = resources.files("biosim.systems.human").joinpath("data", "normal_gait_perry.csv")
+    return GaitTable.from_csv_text(
+        text.read_text(), name="normal_gait_perry", source="[perry] (README)"
+    )
+
+
+@params_dataclass
+class GaitPlaybackConfig:
+    """Walking playback with inverse dynamics.
+
+    Attributes:
+        period_s: gait-cycle period (choice: 1.1 s, cadence 109 steps/min).
+        speed_m_s: forward pelvis speed (choice, README "Walking inverse dynamics": the mean
+            backward speed of the stance ankle relative to the pelvis in this playback).
+        pelvis_height_offset_m: pelvis height relative to standing (choice 0: level).
+    """
+
+    period_s: bounded(0.3, 5.0) = 1.1
+    speed_m_s: bounded(0.0, 3.0) = 0.95
+    pelvis_height_offset_m: bounded(-0.3, 0.1) = 0.0
+
+
+class GaitPlayback(JointTrajectoryMotion):
+    """Prescribed walking (module docstring); trunk, neck, wrists and AFO joints held at 0."""
+
+    def __init__(self, cfg: GaitPlaybackConfig, params: HumanParams, model: mujoco.MjModel):
+        self.cfg = cfg
+        self.params = params
+        table = gait_table()
+        right = GaitTrajectory(table, cfg.period_s)
+        left = other_leg(right)
+        self.joints_r = tuple(names.sided(GAIT_COLUMNS[c], "r") for c in table.joints)
+        self.joints_l = tuple(names.sided(GAIT_COLUMNS[c], "l") for c in table.joints)
+        self.right, self.left = right, left
+
+        def traj(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            a, b = right.evaluate(t), left.evaluate(t)
+            return tuple(np.concatenate([x, y]) for x, y in zip(a, b, strict=True))
+
+        super().__init__(model, self.joints_r + self.joints_l, traj)
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        """Start from the upright pose at the origin; every undriven joint held at 0."""
+        super().reset(model, data, rng)
+        self._qpos[:] = upright_qpos(
+            model, self.params.standing_pelvis_height_m + self.cfg.pelvis_height_offset_m
+        )
+        self._z = float(self._qpos[2])
+
+    def prescribed_state(
+        self, model: mujoco.MjModel, t: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(qpos, qvel, qacc)`` at ``t``: the tables, and the pelvis at ``speed_m_s``."""
+        qpos, qvel, qacc = super().prescribed_state(model, t)
+        qpos[0:3] = (self.cfg.speed_m_s * t, 0.0, self._z)
+        qvel[0:6] = (self.cfg.speed_m_s, 0.0, 0.0, 0.0, 0.0, 0.0)
+        qacc[0:6] = 0.0
+        return qpos, qvel, qacc
+
+
+def make_gait_playback(
+    cfg: GaitPlaybackConfig, params: HumanParams, variant: str, model: mujoco.MjModel
+) -> GaitPlayback:
+    """``ControllerEntry.make`` of :class:`GaitPlayback`."""
+    return GaitPlayback(cfg, params, model)
