@@ -40,13 +40,16 @@ from biosim.systems.child.params import (
     chain_offsets_m,
 )
 
-#: ``prosthesis`` (:func:`add_prosthesis`) is built but not registered: its forward run
-#: does not yet pass its cam-coupling and energy-balance gates (README "Not done").
-VARIANTS = ("fixed_foot", "orthosis")
+VARIANTS = ("fixed_foot", "orthosis", "prosthesis")
 
-#: Solver time constant (s) of the prosthesis rig's joint locks and of the cam coupling
-#: (choice: stiff, and at least 2 timesteps of the system's 0.25 ms step).
-LOCK_TIMECONST_S = 0.002
+#: Prosthesis rig (:func:`build_prosthesis_rig`), choices: solver reference of the cam
+#: equality and of the knee's extension stop (time constant, damping ratio; the time
+#: constant is at least 2 timesteps of the system's 0.25 ms step) and their impedance, near 1
+#: so that the constraint force does not soften the coupling (d = 0.9999: the solver's
+#: regularisation is 1e-4 of the constraint's own inertia).
+CAM_SOLREF = (5e-4, 1.0)
+STOP_SOLREF = (5e-4, 1.0)
+HARD_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 #: Radial offset of each cable's end anchor beyond the pulley rim (fraction of the radius;
 #: MuJoCo's wrapping needs the end site outside the cylinder; choice).
 ANCHOR_OFFSET = 0.02
@@ -83,9 +86,9 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
         params: chain parameters (SI).
         variant: ``fixed_foot`` (the left foot fixed to the ground, the paper's study);
             ``orthosis`` (the same chain, the right knee driven only by the cable orthosis:
-            :func:`add_orthosis`); ``prosthesis`` (the right knee a passive cam knee with its
-            absorber, the rest of the chain locked as a test rig, the right hip on a
-            position servo: :func:`add_prosthesis`).
+            :func:`add_orthosis`); ``prosthesis`` (the right leg alone on a swing rig, the
+            knee a passive cam knee with its absorber, the hip on a position servo:
+            :func:`build_prosthesis_rig`).
 
     Returns:
         An uncompiled spec; sim options are set by the runner.
@@ -95,6 +98,8 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     """
     if variant not in VARIANTS:
         raise BuildError(f"child: unknown variant {variant!r}; expected one of {VARIANTS}")
+    if variant == "prosthesis":
+        return build_prosthesis_rig(params)
     p = params
     spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
     spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -113,8 +118,6 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
         data = table[i]
         body = parent.add_body(name=bname, pos=list(offsets[i]))
         lo, hi = JOINT_RANGE_DEG[jname[:-2]]
-        if variant == "prosthesis" and jname == names.knee("r"):
-            lo = p.extension_stop_deg
         body.add_joint(
             name=jname,
             type=mujoco.mjtJoint.mjJNT_HINGE,
@@ -145,9 +148,6 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     hat = table[names.BODIES.index("pelvis")]
     pelvis.add_site(name=names.HAT_COM, pos=list(hat.com_m), size=[0.03, 0, 0])
     spec.body("toes_r").add_site(name=names.TOE_TIP_R, pos=list(offsets[-1]), size=[0.006, 0, 0])
-    if variant == "prosthesis":
-        add_prosthesis(spec, p)
-        return spec
     for leg in ("l", "r"):
         for jname in names.sagittal(leg):
             if variant == "orthosis" and jname == names.knee("r"):
@@ -264,20 +264,109 @@ def add_orthosis(spec: mujoco.MjSpec, p: ChildParams) -> None:
         ).info = f"child.builder: motor pulling {cable} (N, pull only)"
 
 
-def add_prosthesis(spec: mujoco.MjSpec, p: ChildParams) -> None:
-    """The cam knee prosthesis on the right knee ([child] Sec. V; values: choice).
+def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
+    """The cam knee prosthesis on its swing rig ([child] Sec. V; values: choice).
 
-    The knee (joint L) is unactuated. An absorber piston (body on the shank, slide along
-    the shank axis, + = compression) is coupled to the knee flexion theta by the cam: a
-    joint equality s = c1 theta + c2 theta^2. The slide carries the absorber's spring
-    (``absorber_stiffness_n_per_m``, rest at s = 0) and damper
-    (``absorber_damping_n_s_per_m``). The rest of the chain is a test rig: every joint but
-    the right hip and knee is held at 0 by a joint equality (left foot and leg, pelvis,
-    right ankle: a rigid prosthetic foot), and the right hip is a position servo
-    (``hip_servo_*``, force limit ``motor_limit_n_m``) that the ``thigh_servo`` controller
-    drives along Table I.
+    Only the right leg moves: the pelvis is the world (the right hip point I fixed where the
+    upright chain has it, 0.505 m above the floor), the thigh swings on the hip flexion hinge
+    (axis and sign of joint I) driven by a position servo (``hip_servo_*``, force limit
+    ``motor_limit_n_m``, the ``thigh_servo`` controller follows Table I's hip), and the
+    prosthetic shank + rigid foot swing on the knee hinge (axis and sign of joint L). The
+    5 mm marker offsets of the hip and knee stacks are kept as fixed offsets; the thigh,
+    shank and foot carry the chain's segment masses (:func:`body_table`).
+
+    The knee is unactuated. Its extension stop is the joint range's lower end
+    (``extension_stop_deg``), a hard limit (:data:`STOP_SOLREF`, :data:`HARD_SOLIMP`). An
+    absorber piston (``absorber_mass_kg``, slide along the shank, + = compression) is
+    coupled to the knee flexion theta by the cam, a joint equality with the polynomial
+    s = c1 theta + c2 theta^2 (:data:`CAM_SOLREF`, :data:`HARD_SOLIMP`), and carries the
+    absorber's return spring (rest at s = 0) and viscous damper.
     """
-    shank = spec.body(names.body("M"))
+    p = params
+    spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
+    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    spec_utils.add_light(spec, (0.0, -2.0, 3.0))
+    floor = spec_utils.add_floor(spec, size=3.0, name=names.FLOOR)
+    floor.contype = 0
+    floor.conaffinity = 0
+    rows = {b.name: b for b in body_table(p)}
+    L = p.length_m
+    hip_z = sum(L(k) for k in ("L_2", "L_3", "L_4", "L_5", "L_6", "L_7"))
+    hip_stack = L("L_9") + L("L_10")  # I -> K
+    knee_stack = L("L_12")  # L -> M
+    thigh = spec.worldbody.add_body(name="thigh_r", pos=[0.0, -L("L_8") / 2.0, hip_z])
+    thigh.add_joint(
+        name=names.hip("r"),
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=list(AXES[names.JOINTS.index(names.hip("r"))]),
+        range=[math.radians(v) for v in JOINT_RANGE_DEG["hip_flexion"]],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+    )
+    data = rows["thigh_r"]
+    com = (data.com_m[0], data.com_m[1], data.com_m[2] - hip_stack)
+    spec_utils.set_inertia(thigh, data.mass_kg, com, data.inertia_kg_m2)
+    knee_z = -(hip_stack + L("L_11"))
+    thigh.add_geom(
+        name="thigh_r_link",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, knee_z],
+        size=[0.012, 0, 0],
+        rgba=list(_RIGHT),
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+    )
+    shank = thigh.add_body(name="shank_r", pos=[0.0, 0.0, knee_z])
+    shank.add_joint(
+        name=names.knee("r"),
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=list(AXES[names.JOINTS.index(names.knee("r"))]),
+        range=[math.radians(p.extension_stop_deg), math.radians(JOINT_RANGE_DEG["knee_angle"][1])],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        solref_limit=list(STOP_SOLREF),
+        solimp_limit=list(HARD_SOLIMP),
+    )
+    data = rows["shank_r"]
+    com = (data.com_m[0], data.com_m[1], data.com_m[2] - knee_stack)
+    spec_utils.set_inertia(shank, data.mass_kg, com, data.inertia_kg_m2)
+    ankle_z = -(knee_stack + L("L_13"))
+    shank.add_geom(
+        name="shank_r_link",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, ankle_z],
+        size=[0.012, 0, 0],
+        rgba=list(_RIGHT),
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+    )
+    foot = shank.add_body(name="foot_r", pos=[0.0, 0.0, ankle_z])  # rigid prosthetic foot
+    data = rows["foot_r"]
+    spec_utils.set_inertia(foot, data.mass_kg, data.com_m, data.inertia_kg_m2)
+    a = data.axis_angle_y_rad / 2.0
+    foot.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
+    tip = (L("L_15") + L("L_16"), 0.0, -L("L_14"))
+    foot.add_geom(
+        name="foot_r_link",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, tip[2]],
+        size=[0.012, 0, 0],
+        rgba=list(_RIGHT),
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+    )
+    foot.add_geom(
+        name="toes_r_link",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0.0, 0.0, tip[2], *tip],
+        size=[0.012, 0, 0],
+        rgba=list(_RIGHT),
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+    )
+    foot.add_site(name=names.TOE_TIP_R, pos=list(tip), size=[0.006, 0, 0])
     piston = shank.add_body(name=names.ABSORBER_BODY, pos=[0.0, 0.0, -0.05])
     piston.add_joint(
         name=names.ABSORBER,
@@ -299,22 +388,15 @@ def add_prosthesis(spec: mujoco.MjSpec, p: ChildParams) -> None:
         conaffinity=0,
         rgba=[0.3, 0.3, 0.3, 1.0],
     )
-    solref = [LOCK_TIMECONST_S, 1.0]
     cam = spec.add_equality(
         name=names.CAM,
         type=mujoco.mjtEq.mjEQ_JOINT,
         name1=names.ABSORBER,
         name2=names.knee("r"),
-        solref=solref,
+        solref=list(CAM_SOLREF),
+        solimp=list(HARD_SOLIMP),
     )
     cam.data[:5] = [0.0, p.cam_c1_m_per_rad, p.cam_c2_m_per_rad2, 0.0, 0.0]
-    for jname in names.JOINTS:
-        if jname in (names.hip("r"), names.knee("r")):
-            continue
-        eq = spec.add_equality(
-            name=names.lock(jname), type=mujoco.mjtEq.mjEQ_JOINT, name1=jname, solref=solref
-        )
-        eq.data[:5] = [0.0] * 5
     lo, hi = JOINT_RANGE_DEG["hip_flexion"]
     kp, kv = p.hip_servo_kp_n_m_per_rad, p.hip_servo_kv_n_m_s_per_rad
     act = spec.add_actuator(
@@ -331,3 +413,4 @@ def add_prosthesis(spec: mujoco.MjSpec, p: ChildParams) -> None:
     act.gainprm[0] = kp
     act.biasprm[:3] = [0.0, -kp, -kv]
     act.info = "child.builder: right-hip position servo (thigh driven along Table I)"
+    return spec

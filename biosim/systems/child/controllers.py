@@ -5,7 +5,9 @@
 spline (:mod:`biosim.systems.child.reference`), the right leg from IC at t = 0, the left leg
 half a cycle away; the other ten joints are held at 0 and the left foot stays fixed. Every
 sample is solved by ``mj_inverse``; the joint reaction ("connection") forces come from
-``mj_rnePostConstraint``.
+``mj_rnePostConstraint``. The device variants use :class:`OrthosisPlayback` and
+:class:`RigPlayback`; ``thigh_servo`` (:class:`ThighServo`) is the prosthesis rig's forward
+swing, the right-hip servo on Table I's hip.
 """
 
 from __future__ import annotations
@@ -145,57 +147,20 @@ class OrthosisSolve:
         return tension, self.l0 + tension / self.k - length, tau
 
 
-class DevicePlayback(TablePlayback):
-    """:class:`TablePlayback` in the device variants (the ``table_playback`` entry).
-
-    ``orthosis``: the spools follow :class:`OrthosisSolve` (their rates by central
-    differences, :data:`SPOOL_FD_STEP_S`), so the cable springs supply the right knee's moment
-    and the spool motors pull them. ``prosthesis``: the rig's locked joints stay at 0 (only
-    the right hip and knee follow Table I) and the absorber follows the cam polynomial.
-    """
+class OrthosisPlayback(TablePlayback):
+    """:class:`TablePlayback` in the ``orthosis`` variant: the spools follow
+    :class:`OrthosisSolve` (their rates by central differences, :data:`SPOOL_FD_STEP_S`), so
+    the cable springs supply the right knee's moment and the spool motors pull them."""
 
     def __init__(self, cfg, params, variant, model) -> None:
-        from biosim.systems.child import names
-
         super().__init__(cfg, params, variant, model)
-        self.variant = variant
-        if variant == "orthosis":
-            self.solve = OrthosisSolve(model)
-        else:
-            self.c1, self.c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
-            self.kq = int(model.joint(names.knee("r")).qposadr[0])
-            self.kv = int(model.joint(names.knee("r")).dofadr[0])
-            self.sq = int(model.joint(names.ABSORBER).qposadr[0])
-            self.sv = int(model.joint(names.ABSORBER).dofadr[0])
-            driven = {names.hip("r"), names.knee("r")}
-            self._locked = [
-                (int(model.joint(j).qposadr[0]), int(model.joint(j).dofadr[0]))
-                for j in self.playback.joints
-                if j not in driven
-            ]
-
-    def reset(self, model, data, rng) -> None:
-        super().reset(model, data, rng)
-        if self.variant == "prosthesis":
-            for qa, _ in self._locked:
-                self._offset[self._qadr.index(qa)] = 0.0
+        self.solve = OrthosisSolve(model)
 
     def _base(self, model, t):
-        qpos, qvel, qacc = (np.array(x) for x in super().prescribed_state(model, t))
-        if self.variant == "prosthesis":
-            for qa, va in self._locked:
-                qpos[qa] = qvel[va] = qacc[va] = 0.0
-            th, w, a = qpos[self.kq], qvel[self.kv], qacc[self.kv]
-            slope = self.c1 + 2.0 * self.c2 * th
-            qpos[self.sq] = self.c1 * th + self.c2 * th**2
-            qvel[self.sq] = slope * w
-            qacc[self.sv] = 2.0 * self.c2 * w**2 + slope * a
-        return qpos, qvel, qacc
+        return tuple(np.array(x) for x in super().prescribed_state(model, t))
 
     def prescribed_state(self, model, t):
         qpos, qvel, qacc = self._base(model, t)
-        if self.variant != "orthosis":
-            return qpos, qvel, qacc
         h = SPOOL_FD_STEP_S
         s = [self.solve(*self._base(model, t + k * h))[1] for k in (-1, 0, 1)]
         qpos[self.solve.spool_q] = s[1]
@@ -204,12 +169,36 @@ class DevicePlayback(TablePlayback):
         return qpos, qvel, qacc
 
 
+class RigPlayback(JointTrajectoryMotion):
+    """``table_playback`` on the ``prosthesis`` rig: the right hip and knee follow Table I
+    (the healthy knee's motion imposed on the cam knee) and the absorber follows the cam
+    polynomial; the knee's ``qfrc_residual`` is the moment the passive knee would need."""
+
+    def __init__(self, cfg, params, variant, model) -> None:
+        from biosim.systems.child import names
+
+        self.playback = playback_of(cfg, params)
+        self.c1, self.c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
+        super().__init__(model, (names.hip("r"), names.knee("r"), names.ABSORBER), self._rig)
+
+    def _rig(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        q, qd, qdd = self.playback(t)
+        th, w, a = q[1], qd[1], qdd[1]
+        slope = self.c1 + 2.0 * self.c2 * th
+        s = (self.c1 * th + self.c2 * th**2, slope * w, 2.0 * self.c2 * w**2 + slope * a)
+        return (np.array([q[0], th, s[0]]), np.array([qd[0], w, s[1]]),
+                np.array([qdd[0], a, s[2]]))  # fmt: skip
+
+
 def make_table_playback(
     cfg: TablePlaybackConfig, params: ChildParams, variant: str, model: mujoco.MjModel
-) -> TablePlayback:
-    """``ControllerEntry.make`` of the playback: :class:`DevicePlayback` in the device variants."""
-    if variant in ("orthosis", "prosthesis"):
-        return DevicePlayback(cfg, params, variant, model)
+) -> TablePlayback | RigPlayback:
+    """``ControllerEntry.make`` of the playback (:class:`OrthosisPlayback`,
+    :class:`RigPlayback` in the device variants)."""
+    if variant == "orthosis":
+        return OrthosisPlayback(cfg, params, variant, model)
+    if variant == "prosthesis":
+        return RigPlayback(cfg, params, variant, model)
     return TablePlayback(cfg, params, variant, model)
 
 

@@ -146,14 +146,9 @@ def cable_motor(cable: str) -> str:
     return f"{cable}_motor"
 
 
-#: Prosthesis: absorber piston body and slide (m, + = compression), the cam coupling
-#: (a joint equality), the rig locks and the right-hip position servo.
+#: Prosthesis rig: absorber piston body and slide (m, + = compression), the cam coupling
+#: (a joint equality) and the right-hip position servo.
 ABSORBER_BODY = "absorber_piston"
 ABSORBER = "absorber_slide"
 CAM = "cam_coupling"
 HIP_SERVO = "hip_flexion_r_servo"
-
-
-def lock(joint_name: str) -> str:
-    """Joint equality holding ``joint_name`` at 0 in the prosthesis rig."""
-    return f"{joint_name}_lock"

@@ -15,12 +15,15 @@ from biosim.core.plots import Panel, curve_with_paper_values_png, time_series_pn
 from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
+from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.child import dynamics, names
 from biosim.systems.child.builder import VARIANTS, build
 from biosim.systems.child.controllers import (
     TablePlaybackConfig,
+    ThighServoConfig,
     make_table_playback,
+    make_thigh_servo,
     period_of,
     playback_of,
 )
@@ -80,9 +83,15 @@ def initialize(
 
 
 def signals(model: mujoco.MjModel, params: ChildParams, variant: str) -> dict[str, Any]:
-    """Points of the chain: right toe tip, HAT COM, right knee and right ankle."""
-    toe, hat = model.site(names.TOE_TIP_R).id, model.site(names.HAT_COM).id
+    """Points of the chain: right toe tip, HAT COM (not on the prosthesis rig), right knee."""
+    toe = model.site(names.TOE_TIP_R).id
     knee = model.body(names.body(KNEE_JOINT)).id
+    if variant == "prosthesis":
+        return {
+            "toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy(),
+            "knee_r_pos_m": lambda m, d: d.xpos[knee].copy(),
+        }
+    hat = model.site(names.HAT_COM).id
     return {
         "toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy(),
         "hat_com_pos_m": lambda m, d: d.site_xpos[hat].copy(),
@@ -245,8 +254,12 @@ def cable_tensions(run: RunData) -> np.ndarray:
     return out
 
 
-#: Prosthesis swing: the knee amplitude is taken over the last full cycle of the run.
+#: [child] Sec. V: the amputee's knee flexion amplitude with the cam prosthesis (deg).
 AMPLITUDE_PAPER_DEG = 63.0
+#: Prosthesis gates (choice): the cam coupling's largest |s - poly(theta)| (m), and the
+#: energy balance's residual relative to the servo's absolute work.
+CAM_RESIDUAL_MAX_M = 1e-4
+ENERGY_BALANCE_MAX_REL = 0.03
 
 
 def _last_cycle(run: RunData, period: float) -> np.ndarray:
@@ -255,43 +268,61 @@ def _last_cycle(run: RunData, period: float) -> np.ndarray:
 
 
 def prosthesis_energy(run: RunData) -> dict[str, float]:
-    """Energy balance of a forward prosthesis run: servo work, constraint work, absorber
-    dissipation, and the change of kinetic + potential (gravity and absorber spring) energy.
+    """Energy balance of a forward prosthesis run.
 
-    Every term is integrated by the trapezoid rule over the recorded samples from recorded
-    generalized forces and velocities (the replay's ``mj_forward``):
-    W_servo = int tau_servo qdot_hip, W_constraint = int qfrc_constraint . qvel,
-    D = int c s_dot^2; balance = W_servo + W_constraint - D - dE (0 for an exact run).
+    W_servo = W_limit + W_cam - D - dE + balance, with dE the change of kinetic + potential
+    (gravity and absorber spring) energy (MuJoCo's ``energy``), D = int c s_dot^2 the damper's
+    dissipation, W_limit and W_cam the work of the extension stop and of the cam equality
+    (efc force times constraint velocity per row: the stop absorbs the impacts, the ideal
+    cam does none). Each sample interval [t_i, t_i+1] is integrated by the trapezoid rule
+    with the control of sample i at both ends (the control held over the interval), from
+    the recorded states replayed through ``mj_forward``; exact with ctrl_dt = timestep up
+    to the trapezoid's error at the stop's impacts. balance is 0 for an exact run.
     """
     m = run.model
     d = mujoco.MjData(m)
     m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
     hip = m.joint(names.hip("r")).dofadr[0]
     sv = m.joint(names.ABSORBER).dofadr[0]
-    n = len(run.time)
-    p_servo, p_con, p_damp, energy = (np.zeros(n) for _ in range(4))
-    for i in range(n):
-        d.qpos[:], d.qvel[:] = run.arrays["qpos"][i], run.arrays["qvel"][i]
-        d.ctrl[:] = run.arrays["ctrl"][i]
-        d.time = float(run.time[i])
+    qpos, qvel, ctrl, t = run.arrays["qpos"], run.arrays["qvel"], run.arrays["ctrl"], run.time
+    n = len(t)
+    limit = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT)
+
+    def powers(i: int, c: int) -> np.ndarray:
+        d.qpos[:], d.qvel[:], d.ctrl[:] = qpos[i], qvel[i], ctrl[c]
+        d.time = float(t[i])
         mujoco.mj_forward(m, d)
-        p_servo[i] = d.actuator_force[0] * d.qvel[hip]
-        p_con[i] = float(d.qfrc_constraint @ d.qvel)
-        p_damp[i] = m.dof_damping[sv] * d.qvel[sv] ** 2
-        energy[i] = d.energy[0] + d.energy[1]
+        rows = d.efc_force[: d.nefc] * d.efc_vel[: d.nefc]
+        stop = d.efc_type[: d.nefc] == limit
+        return np.array([
+            d.actuator_force[0] * d.qvel[hip],
+            m.dof_damping[sv] * d.qvel[sv] ** 2,
+            float(rows[stop].sum()),
+            float(rows[~stop].sum()),
+            d.energy[0] + d.energy[1],
+        ])  # fmt: skip
+
+    work, abs_servo = np.zeros(4), 0.0
+    e0 = powers(0, 0)[4]
+    for i in range(n - 1):
+        a, b = powers(i, i), powers(i + 1, i)
+        h = float(t[i + 1] - t[i])
+        work += 0.5 * (a[:4] + b[:4]) * h
+        abs_servo += 0.5 * (abs(a[0]) + abs(b[0])) * h
+    de = float(powers(n - 1, n - 1)[4] - e0)
     m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_ENERGY)
-    t = run.time
-    w_servo = float(np.trapezoid(p_servo, t))
-    w_con = float(np.trapezoid(p_con, t))
-    dissipated = float(np.trapezoid(p_damp, t))
-    de = float(energy[-1] - energy[0])
+    w_servo, dissipated, w_limit, w_cam = (float(x) for x in work)
+    balance = w_servo + w_limit + w_cam - dissipated - de
     return {
         "servo_work_j": w_servo,
-        "constraint_work_j": w_con,
+        "servo_abs_work_j": abs_servo,
         "absorber_dissipated_j": dissipated,
+        "stop_work_j": w_limit,
+        "cam_work_j": w_cam,
         "delta_energy_j": de,
-        "balance_j": w_servo + w_con - dissipated - de,
-        "servo_abs_work_j": float(np.trapezoid(np.abs(p_servo), t)),
+        "balance_j": balance,
+        "balance_rel": balance / max(abs_servo, 1e-12),
+        "balance_abs_rel": abs(balance) / max(abs_servo, 1e-12),
     }
 
 
@@ -305,33 +336,30 @@ def prosthesis_metrics(run: RunData) -> dict[str, Any]:
     s = run.qpos_of(names.ABSORBER)
     th = np.radians(knee)
     cam = s - (p.cam_c1_m_per_rad * th + p.cam_c2_m_per_rad2 * th**2)
-    ref = np.degrees(np.array([playback_of(TablePlaybackConfig(period_s=period), p)(t)[0][0]
-                               for t in run.time]))  # fmt: skip
+    pb = playback_of(TablePlaybackConfig(period_s=period), p)
+    ref = np.degrees(np.array([pb(t)[0][0] for t in run.time]))
     out: dict[str, Any] = {"age_years": p.age_years, "period_s": period}
-    last = _last_cycle(run, period)
-    if run.time[-1] - run.time[0] >= period:
+    if run.time[-1] - run.time[0] >= period * (1 - 1e-9):
+        last = _last_cycle(run, period)
         out["knee_amplitude_deg"] = float(knee[last].max() - knee[last].min())
         out["knee_max_deg"] = float(knee[last].max())
         out["knee_min_deg"] = float(knee[last].min())
         out["table1_knee_range_deg"] = table_range_deg(p.age_years)["knee"]
-        cycles = []
-        t0 = run.time[0]
-        k = 0
-        while t0 + (k + 1) * period <= run.time[-1] + 1e-9:
+        t0, cycles = run.time[0], []
+        while t0 + (len(cycles) + 1) * period <= run.time[-1] + 1e-9:
+            k = len(cycles)
             w = (run.time >= t0 + k * period) & (run.time < t0 + (k + 1) * period)
             cycles.append(float(knee[w].max() - knee[w].min()))
-            k += 1
         out["knee_amplitude_per_cycle_deg"] = cycles
     else:
         out["not_applicable"] = {"knee_amplitude_deg": "the run is shorter than one cycle"}
+    out["knee_min_run_deg"] = float(knee.min())
     out["cam_residual_max_m"] = float(np.abs(cam).max())
     out["absorber_stroke_m"] = float(s.max() - s.min())
     out["hip_tracking_max_error_deg"] = float(np.abs(hip - ref).max())
-    out["hip_servo_peak_n_m"] = float(np.abs(run.arrays["actuator_force"][:, 0]).max())
+    servo = run.model.actuator(names.HIP_SERVO).id
+    out["hip_servo_peak_n_m"] = float(np.abs(run.arrays["actuator_force"][:, servo]).max())
     out["energy"] = prosthesis_energy(run)
-    out["energy"]["balance_rel"] = out["energy"]["balance_j"] / max(
-        out["energy"]["servo_abs_work_j"], 1e-12
-    )
     return out
 
 
@@ -476,6 +504,67 @@ def _force_check(name: str, key: str, what: str) -> PaperCheck:
     )
 
 
+PROSTHESIS_CHECKS = (
+    PaperCheck(
+        name="prosthesis_knee_amplitude",
+        source="[child] Sec. V (the amputee's knee flexion amplitude with the cam knee)",
+        description="knee flexion max - min over the run's last cycle, passive cam knee",
+        unit="deg",
+        paper_value=AMPLITUDE_PAPER_DEG,
+        tolerance=0.15,
+        kind="report",
+        metric="knee_amplitude_deg",
+        applies=_is_prosthesis_swing,
+    ),
+    PaperCheck(
+        name="prosthesis_vs_table1_knee",
+        source="[child] Table I (healthy knee range, max - min of the 8 phases, derived)",
+        description="prosthetic knee amplitude (last cycle) vs the healthy children's range",
+        unit="deg",
+        tolerance=0.15,
+        kind="report",
+        metric="knee_amplitude_deg",
+        expected=lambda run: table_range_deg(run.params.age_years)["knee"],
+        applies=_is_prosthesis_swing,
+    ),
+    PaperCheck(
+        name="prosthesis_cam_residual",
+        source="[child] Sec. V (cam profile s = c1 theta + c2 theta^2; derived)",
+        description="max |absorber stroke - cam polynomial of the knee angle| over the run",
+        unit="m",
+        paper_value=0.0,
+        tolerance=CAM_RESIDUAL_MAX_M,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="cam_residual_max_m",
+        applies=_is_prosthesis_swing,
+    ),
+    PaperCheck(
+        name="prosthesis_extension_stop",
+        source="derived (the knee's extension stop, joint range lower end)",
+        description="lowest knee angle over the run vs the stop (0.5 deg allowed)",
+        unit="deg",
+        tolerance=0.5,
+        tolerance_kind="abs",
+        comparison="at_least",
+        metric="knee_min_run_deg",
+        expected=lambda run: run.params.extension_stop_deg,
+        applies=_is_prosthesis_swing,
+    ),
+    PaperCheck(
+        name="prosthesis_energy_balance",
+        source="derived (W_servo = dE + D - W_stop - W_cam)",
+        description="|energy balance residual| / servo absolute work",
+        unit="-",
+        paper_value=0.0,
+        tolerance=ENERGY_BALANCE_MAX_REL,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="energy.balance_abs_rel",
+        applies=_is_prosthesis_swing,
+    ),
+)
+
 DEVICE_CHECKS = (
     PaperCheck(
         name="orthosis_cable_peak",
@@ -543,6 +632,7 @@ PAPER_CHECKS = (
         applies=_is_playback,
     ),
     *DEVICE_CHECKS,
+    *PROSTHESIS_CHECKS,
 )
 
 
@@ -584,8 +674,43 @@ COMPARISON_CHECKS = (
 )
 
 
+def prosthesis_plots(run: RunData, out_dir: Path) -> None:
+    """Prosthesis rig: hip (servo target dashed) and knee angles, absorber stroke."""
+    t = run.time
+    p = run.params
+    pb = playback_of(TablePlaybackConfig(period_s=period_of(run.config.controller, p)), p)
+    target = np.degrees(np.array([pb(x)[0][:2] for x in t]))
+    time_series_png(
+        out_dir / "child_prosthesis.png",
+        t,
+        [
+            Panel(
+                "right hip and prosthetic knee",
+                "deg",
+                {
+                    "hip": _deg(run, names.hip("r")),
+                    "hip, Table I": target[:, 0],
+                    "knee": _deg(run, names.knee("r")),
+                    "knee, Table I (healthy)": target[:, 1],
+                },
+            ),
+            Panel("absorber stroke", "mm", {"s": run.qpos_of(names.ABSORBER) * 1e3}),
+        ],
+        title=f"cam knee prosthesis swing, {p.age_years} y",
+    )
+
+
+def check_config(cfg: Any) -> None:
+    """``thigh_servo`` drives only the prosthesis rig (its one actuator is the hip servo)."""
+    if cfg.controller_name == "thigh_servo" and cfg.variant != "prosthesis":
+        raise ConfigError("controller.name", "thigh_servo", "variant prosthesis")
+
+
 def plots(run: RunData, out_dir: Path) -> None:
     """Right-leg angles with Table I's points; knee force components with the paper's value."""
+    if run.config.variant == "prosthesis":
+        prosthesis_plots(run, out_dir)
+        return
     p = run.params
     cfg = run.config.controller
     period = period_of(cfg, p)
@@ -636,6 +761,25 @@ def plots(run: RunData, out_dir: Path) -> None:
         ],
         title=f"swing-knee connection force, {p.age_years} y",
     )
+    if run.config.variant == "orthosis":
+        tension = cable_tensions(run)
+        cable_ref = {}
+        if p.age_years in CABLE_PEAK_PAPER_N:
+            cable_ref = {"[child] peak cable force": CABLE_PEAK_PAPER_N[p.age_years]}
+        time_series_png(
+            out_dir / "child_orthosis_cables.png",
+            t,
+            [
+                Panel(
+                    "cable tension",
+                    "N",
+                    {"flexion cable": tension[:, 0], "extension cable": tension[:, 1]},
+                    reference=cable_ref,
+                    shade=shade,
+                )
+            ],
+            title=f"knee orthosis cable forces, {p.age_years} y",
+        )
 
 
 SYSTEM = SystemEntry(
@@ -652,6 +796,11 @@ SYSTEM = SystemEntry(
             make_table_playback,
             "prescribed motion: Table I through a periodic spline, inverse dynamics",
         ),
+        "thigh_servo": ControllerEntry(
+            ThighServoConfig,
+            make_thigh_servo,
+            "prosthesis rig: right-hip servo on Table I's hip, the cam knee swings passively",
+        ),
     },
     default_controller="table_playback",
     sim_defaults=SimConfig(duration_s=1.6, timestep_s=2.5e-4, ctrl_dt_s=2.5e-4, integrator="RK4"),
@@ -662,6 +811,7 @@ SYSTEM = SystemEntry(
     metrics=metrics,
     paper_checks=PAPER_CHECKS,
     plots=plots,
+    check_config=check_config,
     comparison_checks=COMPARISON_CHECKS,
     compare_signals=("knee_angle_r", "hip_flexion_r", "ankle_angle_r"),
 )

@@ -18,6 +18,7 @@
 
 from __future__ import annotations
 
+import copy
 from importlib import resources
 
 import mujoco
@@ -48,6 +49,16 @@ class LqrStandConfig:
         velocity_weight: cost on every generalised velocity.
         torque_weight: cost on every normalised torque.
         upper_torque_weight: extra factor on the upper-body servos' torque cost.
+        knee_flexion_deg, elbow_flexion_deg: the reference standing posture (choice: 5 and
+            10 deg, off the joints' 0-deg limits, so that no limit constraint is active at the
+            operating point or enters the linearisation).
+        settle_s: the reference moves from the initial pose to the equilibrium along a
+            smoothstep over this time (zero offset when the run starts at the equilibrium),
+            so a start away from it (the geometric zero pose) does not saturate the motors.
+        push_impulse_n_s, push_start_s, push_duration_s: a forward (+x, world) horizontal
+            force pulse on the pelvis COM, impulse / duration newtons from ``push_start_s``
+            for ``push_duration_s``, written to ``qfrc_applied`` of the free joint's x
+            translation (recorded every sample, so replays and metrics see it); 0: no push.
     """
 
     com_weight: bounded(0.0, 1e8) = 1e4
@@ -56,13 +67,38 @@ class LqrStandConfig:
     velocity_weight: bounded(0.0, 1e6) = 0.1
     torque_weight: bounded(1e-6, 1e6) = 1.0
     upper_torque_weight: bounded(1e-3, 1e3) = 1.0
+    knee_flexion_deg: bounded(0.0, 30.0) = 5.0
+    elbow_flexion_deg: bounded(0.0, 60.0) = 10.0
+    settle_s: bounded(0.0, 10.0) = 1.0
+    push_impulse_n_s: bounded(-1e3, 1e3) = 0.0
+    push_start_s: bounded(0.0, 1e4) = 1.0
+    push_duration_s: bounded(1e-3, 10.0) = 0.1
 
 
-def upright_qpos(model: mujoco.MjModel, pelvis_z: float, x: float = 0.0) -> np.ndarray:
-    """The zero pose with the pelvis COM at ``(x, 0, pelvis_z)``, level."""
+def upright_qpos(
+    model: mujoco.MjModel,
+    pelvis_z: float,
+    x: float = 0.0,
+    knee_flexion_deg: float = 0.0,
+    elbow_flexion_deg: float = 0.0,
+) -> np.ndarray:
+    """The zero pose with the pelvis COM at ``(x, 0, pelvis_z)``, level; optionally both
+    knees and elbows flexed (standing posture off their 0-deg joint limits). A knee flexion
+    k comes with hip flexion and ankle dorsiflexion k/2 each, so the pelvis stays level and
+    the soles flat; the pelvis is lowered by the shortened leg."""
     q = model.qpos0.copy()
-    q[0:3] = (x, 0.0, pelvis_z)
+    k = np.radians(knee_flexion_deg) / 2.0
+    drop = (1.0 - np.cos(k)) * sum(
+        np.linalg.norm(model.body(names.body(b, "r")).pos) for b in ("shank", "foot")
+    )
+    q[0:3] = (x, 0.0, pelvis_z - drop)
     q[3:7] = (1.0, 0.0, 0.0, 0.0)
+    for s in names.SIDES:
+        k = np.radians(knee_flexion_deg)
+        q[model.joint(names.sided("knee_angle", s)).qposadr[0]] = k
+        q[model.joint(names.sided("hip_flexion", s)).qposadr[0]] = k / 2.0
+        q[model.joint(names.sided("ankle_angle", s)).qposadr[0]] = k / 2.0
+        q[model.joint(names.sided("elbow_flex", s)).qposadr[0]] = np.radians(elbow_flexion_deg)
     return q
 
 
@@ -140,7 +176,13 @@ class LqrStand:
         """Find the equilibrium, linearise, solve the Riccati equation."""
         cfg = self.cfg
         work = mujoco.MjData(model)
-        q0 = upright_qpos(model, self.params.standing_pelvis_height_m, float(data.qpos[0]))
+        q0 = upright_qpos(
+            model,
+            self.params.standing_pelvis_height_m,
+            float(data.qpos[0]),
+            cfg.knee_flexion_deg,
+            cfg.elbow_flexion_deg,
+        )
         q0 = static_equilibrium(model, work, q0)
         work.qpos[:] = q0
         work.qvel[:] = 0.0
@@ -154,7 +196,12 @@ class LqrStand:
         mujoco.mj_forward(model, work)
         a = np.zeros((2 * nv, 2 * nv))
         b = np.zeros((2 * nv, nu))
-        mujoco.mjd_transitionFD(model, work, FD_EPS, True, a, b, None, None)
+        # Joint limits are unilateral: at a joint sitting on its limit a centred difference
+        # linearises half the limit's constraint stiffness as if it were a spring both ways
+        # (README "Standing: diagnosis"). The linearisation runs with limits disabled.
+        lin = copy.copy(model)
+        lin.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+        mujoco.mjd_transitionFD(lin, work, FD_EPS, True, a, b, None, None)
         # COM offset from the mid-point of the two feet (horizontal).
         jc = np.zeros((3, nv))
         mujoco.mj_jacSubtreeCom(model, work, jc, model.body(names.ROOT).id)
@@ -188,11 +235,28 @@ class LqrStand:
         self.gain = np.linalg.solve(r_cost + b.T @ p @ b, b.T @ p @ a)
         self._dq = np.zeros(nv)
         self._x = np.zeros(2 * nv)
+        self._offset = np.zeros(nv)  # initial pose - equilibrium, faded out over settle_s
+        mujoco.mj_differentiatePos(model, self._offset, 1.0, q0, data.qpos)
+        self._offset[0:2] = 0.0  # the horizontal pelvis position is not a posture error
+        self._t0 = float(data.time)
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         mujoco.mj_differentiatePos(model, self._dq, 1.0, self.q0, data.qpos)
         self._x[: model.nv] = self._dq
         self._x[model.nv :] = data.qvel
+        c = self.cfg
+        if c.push_impulse_n_s:
+            eps = 0.5 * model.opt.timestep  # sample times accumulate rounding
+            t = data.time + eps
+            on = c.push_start_s <= t < c.push_start_s + c.push_duration_s
+            data.qfrc_applied[0] = c.push_impulse_n_s / c.push_duration_s if on else 0.0
+        ts = self.cfg.settle_s
+        if ts > 0.0 and data.time - self._t0 < ts:
+            r = (data.time - self._t0) / ts
+            fade = 1.0 - r * r * (3.0 - 2.0 * r)  # smoothstep 1 -> 0
+            rate = -6.0 * r * (1.0 - r) / ts
+            self._x[: model.nv] -= fade * self._offset
+            self._x[model.nv :] -= rate * self._offset
         u = self.ctrl0 - self.gain @ self._x
         return np.clip(u, -self._lim, self._lim)
 

@@ -451,6 +451,11 @@ class HumanInitialState:
         trunk_lean_deg: initial lumbar extension (deg, OpenSim sign).
         pelvis_height_offset_m: added to the standing pelvis height (m); positive starts the
             model above the floor.
+        knee_flexion_deg, elbow_flexion_deg: standing posture (the ``lqr_stand`` reference
+            defaults: 5 and 10 deg).
+        equilibrium: start in the static equilibrium of the posture (Newton,
+            ``controllers.static_equilibrium``); false: the geometric zero pose (all joints 0,
+            soles on the floor at the nominal height), which is not an equilibrium.
         perturbation_scale: seeded normal perturbation of ``pelvis_vx_m_s`` (SD 0.02 m/s)
             and ``trunk_lean_deg`` (SD 0.5 deg) at scale 1 (:mod:`biosim.core.randomize`).
     """
@@ -458,6 +463,9 @@ class HumanInitialState:
     pelvis_vx_m_s: bounded(-2.0, 2.0) = 0.0
     trunk_lean_deg: bounded(-30.0, 30.0) = 0.0
     pelvis_height_offset_m: bounded(-0.01, 0.5) = 0.0
+    knee_flexion_deg: bounded(0.0, 30.0) = 5.0
+    elbow_flexion_deg: bounded(0.0, 60.0) = 10.0
+    equilibrium: Bool = True
     perturbation_scale: PerturbationScale = 0.0
 
     perturbation_sd: ClassVar[dict[str, float]] = {"pelvis_vx_m_s": 0.02, "trunk_lean_deg": 0.5}

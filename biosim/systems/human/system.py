@@ -16,7 +16,7 @@ from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
-from biosim.systems.human import names
+from biosim.systems.human import names, opensim
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
 from biosim.systems.human.controllers import (
     GaitPlaybackConfig,
@@ -45,9 +45,17 @@ def initialize(
     """Standing at rest in the static equilibrium of the zero pose (the feet's soft contacts
     carrying the weight, :func:`static_equilibrium`), then the initial-state offsets."""
     initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
-    q = upright_qpos(model, params.standing_pelvis_height_m)
-    if params.floor_contact:
-        q = static_equilibrium(model, mujoco.MjData(model), q)
+    if initial.equilibrium:
+        q = upright_qpos(
+            model,
+            params.standing_pelvis_height_m,
+            knee_flexion_deg=initial.knee_flexion_deg,
+            elbow_flexion_deg=initial.elbow_flexion_deg,
+        )
+        if params.floor_contact:
+            q = static_equilibrium(model, mujoco.MjData(model), q)
+    else:
+        q = upright_qpos(model, params.standing_pelvis_height_m)
     q[2] += initial.pelvis_height_offset_m
     q[model.joint("lumbar_extension").qposadr[0]] += math.radians(initial.trunk_lean_deg)
     data.qpos[:] = q
@@ -311,6 +319,7 @@ SYSTEM = SystemEntry(
     metrics=metrics,
     paper_checks=PAPER_CHECKS,
     plots=plots,
+    extras=opensim.export,
     contact_groups=contact_groups,
     compare_signals=("hip_flexion_r", "knee_angle_r", "ankle_angle_r"),
 )
