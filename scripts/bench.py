@@ -12,6 +12,8 @@ Usage::
     python scripts/bench.py                     # every config, durations capped at 5 s
     python scripts/bench.py configs/link_*.yaml --max-duration 2
     python scripts/bench.py --sweep             # a 16-case sweep: 1 worker vs all, Ray vs local
+    python scripts/bench.py --render configs/quadruped_bound.yaml --max-duration 2
+                                                # video frames/s: 1 process vs render workers
 """
 
 from __future__ import annotations
@@ -147,6 +149,50 @@ def bench_sweep(config: str, duration: float, out_root: Path) -> dict:
     return out
 
 
+def bench_render(path: str, max_duration: float, workers: int) -> dict:
+    """Frames/s of the config's video (its size, fps and camera) rendered in this process and
+    with render worker processes (``workers``, 0 = automatic); the frames must be equal."""
+    from biosim.core.render import available_cores, frame_indices, render_frames, render_workers
+    from biosim.registry import SYSTEMS
+    from biosim.runner import run_experiment
+
+    cfg = load_config(path)
+    duration = min(cfg.sim.duration_s, max_duration)
+    cfg = load_config(path, [f"sim.duration_s={duration!r}", "output.video=false"])
+    res = run_experiment(cfg, write=False)
+    o, model, arrays = cfg.output, res.run.model, res.run.arrays
+    cam = o.camera or SYSTEMS[cfg.system].camera
+    n = len(frame_indices(arrays["time"], o.fps, o.playback_speed))
+    out: dict = {
+        "config": path,
+        "sim_time_s": duration,
+        "frames": n,
+        "size": f"{o.width}x{o.height}",
+        "shadows": o.shadows,
+        "cores": available_cores(),
+        "load_avg_before": list(os.getloadavg()),
+    }
+    got = {}
+    for name, w in (("single", 1), ("parallel", workers)):
+        t0 = time.perf_counter()
+        frames = list(
+            render_frames(
+                model, arrays, cam, o.width, o.height, o.fps, o.playback_speed, o.shadows,
+                workers=w,
+            )
+        )  # fmt: skip
+        wall = time.perf_counter() - t0
+        got[name] = np.stack(frames)
+        out[f"{name}_workers"] = render_workers(n, w)
+        out[f"{name}_s"] = wall
+        out[f"{name}_frames_per_s"] = n / wall
+        print(f"  {name}: {n} frames in {wall:.2f} s", file=sys.stderr)
+    out["speedup"] = out["single_s"] / out["parallel_s"]
+    out["identical"] = bool(np.array_equal(got["single"], got["parallel"]))
+    out["load_avg_after"] = list(os.getloadavg())
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("configs", nargs="*", help="config files (default: configs/*.yaml)")
@@ -156,7 +202,33 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sweep", action="store_true", help="benchmark a 16-case sweep instead")
     ap.add_argument("--sweep-config", default="configs/link_swing.yaml")
     ap.add_argument("--sweep-duration", type=float, default=10.0, help="sim time per case (s)")
+    ap.add_argument(
+        "--render", action="store_true", help="benchmark video frames/s: 1 process vs workers"
+    )
+    ap.add_argument("--render-workers", type=int, default=0, help="with --render; 0 = auto")
     args = ap.parse_args(argv)
+    if args.render:
+        results = []
+        for p in args.configs or ["configs/quadruped_bound.yaml"]:
+            r = bench_render(p, args.max_duration, args.render_workers)
+            results.append(r)
+            print(
+                f"{Path(p).name} ({r['sim_time_s']:g} s, {r['frames']} frames {r['size']}, "
+                f"{r['cores']} cores, load {r['load_avg_before'][0]:.2f}):"
+            )
+            print(
+                f"  1 process    {r['single_frames_per_s']:7.2f} frames/s ({r['single_s']:.2f} s)"
+            )
+            print(
+                f"  {r['parallel_workers']} workers    {r['parallel_frames_per_s']:7.2f} frames/s "
+                f"({r['parallel_s']:.2f} s): {r['speedup']:.2f}x, "
+                f"frames {'identical' if r['identical'] else 'DIFFER'}"
+            )
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        path = args.out.with_name("bench_render.json")
+        path.write_text(json.dumps(results, indent=2) + "\n")
+        print(f"wrote {path}", file=sys.stderr)
+        return 0 if all(r["identical"] for r in results) else 1
     if args.sweep:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         r = bench_sweep(args.sweep_config, args.sweep_duration, args.out.parent)

@@ -2,13 +2,24 @@
 
 Rendering happens after the run, from the recording, so it never perturbs or slows the
 physics, and any camera can be re-rendered later from ``timeseries.npz``.
+
+Software (Mesa llvmpipe) frames cost 0.1-0.4 s each, so long clips are rendered by a pool of
+worker processes when two or more cores are available (:func:`render_workers`). Each worker
+is started with ``spawn`` (an EGL context does not survive ``fork``), unpickles the exact
+model (MuJoCo pickles the compiled ``MjModel`` itself, as MJB), builds its own renderer and
+renders contiguous blocks of frames; the parent yields them in order, so the frames are the
+ones a single process renders, pixel for pixel.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+import traceback
 from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -70,6 +81,198 @@ def _name_list(names: list[str], limit: int = 20) -> str:
     return shown + (f" ... ({len(names)} in all)" if len(names) > limit else "")
 
 
+#: Fewest frames per worker process worth its start-up (about 1-2 s: spawn, import, EGL).
+MIN_FRAMES_PER_WORKER = 24
+#: Frames per task sent to a worker: the unit of ordering, progress and memory in flight.
+BLOCK_FRAMES = 8
+#: The recorded arrays :func:`~biosim.core.record.replay` reads (all a worker is sent).
+_REPLAY_KEYS = ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied")
+
+
+def available_cores() -> int:
+    """Cores this process may run on (its CPU affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def render_workers(n_frames: int, workers: int | None = None) -> int:
+    """Worker processes for ``n_frames``: 1 means render in this process.
+
+    ``workers`` ``None`` or 0 is automatic: one per available core, but at most one per
+    :data:`MIN_FRAMES_PER_WORKER` frames, and 1 on a single core. A positive ``workers`` is
+    taken as given (capped at one per :data:`BLOCK_FRAMES` frames).
+    """
+    if n_frames <= 0:
+        return 1
+    if workers is None or workers <= 0:
+        workers = min(available_cores(), n_frames // MIN_FRAMES_PER_WORKER)
+    return max(1, min(workers, -(-n_frames // BLOCK_FRAMES)))
+
+
+def _options_state(opt: mujoco.MjvOption | None) -> dict | None:
+    """``MjvOption`` does not pickle: its fields as plain values, for a worker."""
+    if opt is None:
+        return None
+    state = {}
+    for name in dir(opt):
+        if name.startswith("_"):
+            continue
+        value = getattr(opt, name)
+        if callable(value):
+            continue
+        state[name] = np.array(value) if isinstance(value, np.ndarray) else value
+    return state
+
+
+def _options_from_state(state: dict | None) -> mujoco.MjvOption | None:
+    if state is None:
+        return None
+    opt = mujoco.MjvOption()
+    for name, value in state.items():
+        if isinstance(value, np.ndarray):
+            getattr(opt, name)[...] = value
+        else:
+            setattr(opt, name, value)
+    return opt
+
+
+class _FrameRenderer:
+    """One renderer, camera and ``MjData``: the single process's and each worker's."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        arrays: Mapping[str, np.ndarray],
+        cam: CameraConfig,
+        width: int,
+        height: int,
+        shadows: bool,
+        scene_option: mujoco.MjvOption | None,
+    ) -> None:
+        self.model, self.arrays = model, arrays
+        self.shadows, self.scene_option = shadows, scene_option
+        self.data = mujoco.MjData(model)
+        self.camera = make_camera(model, cam)
+        self.renderer = mujoco.Renderer(model, height=height, width=width)
+
+    def frame(self, index: int) -> np.ndarray:
+        replay(self.model, self.arrays, index, self.data)
+        self.renderer.update_scene(self.data, camera=self.camera, scene_option=self.scene_option)
+        self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
+        return self.renderer.render().copy()
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+def _worker_main(init: tuple, tasks: Any, results: Any) -> None:
+    """A render process: one renderer, then ``(block id, frame indices)`` until ``None``."""
+    model, arrays, cam, width, height, shadows, option_state, gl_threads = init
+    # Mesa's llvmpipe rasterises with a thread per core in each process; with a worker per
+    # core that oversubscribes the cores. Its thread count changes no pixel.
+    os.environ.setdefault("LP_NUM_THREADS", str(gl_threads))
+    try:
+        one = _FrameRenderer(
+            model, arrays, cam, width, height, shadows, _options_from_state(option_state)
+        )
+    except BaseException:
+        results.put((-1, traceback.format_exc()))
+        return
+    try:
+        while (task := tasks.get()) is not None:
+            block, indices = task
+            try:
+                results.put((block, np.stack([one.frame(i) for i in indices])))
+            except BaseException:
+                results.put((-1, traceback.format_exc()))
+                return
+    finally:
+        one.close()
+
+
+@contextmanager
+def _main_not_rerun() -> Iterator[None]:
+    """Start ``spawn`` children without re-running the caller's ``__main__`` script.
+
+    ``spawn`` re-imports the parent's main module in each child; a script without an
+    ``if __name__ == "__main__"`` guard would run again (and start workers of its own). A
+    render worker needs nothing from it, so it is hidden while the children start.
+    """
+    main = sys.modules.get("__main__")
+    saved = {k: getattr(main, k) for k in ("__file__", "__spec__") if hasattr(main, k)}
+    try:
+        for k in saved:
+            setattr(main, k, None)
+        yield
+    finally:
+        for k, v in saved.items():
+            setattr(main, k, v)
+
+
+def _parallel_frames(
+    model: mujoco.MjModel,
+    arrays: Mapping[str, np.ndarray],
+    indices: np.ndarray,
+    workers: int,
+    init_args: tuple,
+    bar: tqdm,
+) -> Iterator[np.ndarray]:
+    import multiprocessing
+    import queue
+
+    ctx = multiprocessing.get_context("spawn")  # an EGL context does not survive fork
+    # Only the recorded samples the frames show, renumbered 0..n-1.
+    needed, local = np.unique(indices, return_inverse=True)
+    sent = {k: np.ascontiguousarray(arrays[k][needed]) for k in _REPLAY_KEYS if k in arrays}
+    blocks = [local[s : s + BLOCK_FRAMES].tolist() for s in range(0, len(local), BLOCK_FRAMES)]
+    tasks, results = ctx.Queue(), ctx.Queue()
+    init = (model, sent, *init_args)
+    procs = [ctx.Process(target=_worker_main, args=(init, tasks, results)) for _ in range(workers)]
+    try:
+        with _main_not_rerun():
+            for proc in procs:
+                proc.start()
+        # Contiguous blocks, handed out in order, at most 2 per worker in flight (memory);
+        # finished blocks wait in ``done`` until every earlier one has been yielded.
+        sent_blocks, done = 0, {}
+        for sent_blocks in range(1, min(len(blocks), 2 * workers) + 1):
+            tasks.put((sent_blocks - 1, blocks[sent_blocks - 1]))
+        for want in range(len(blocks)):
+            while want not in done:
+                try:
+                    block, frames = results.get(timeout=5.0)
+                except queue.Empty:
+                    dead = [p.exitcode for p in procs if p.exitcode not in (None, 0)]
+                    if dead:
+                        raise RuntimeError(f"a render worker died (exit code {dead[0]})") from None
+                    continue
+                if block < 0:
+                    raise RuntimeError(f"a render worker failed:\n{frames}")
+                done[block] = frames
+                if sent_blocks < len(blocks):
+                    tasks.put((sent_blocks, blocks[sent_blocks]))
+                    sent_blocks += 1
+            frames = done.pop(want)
+            bar.update(len(frames))
+            yield from frames
+    finally:
+        for proc in procs:
+            if proc.is_alive():
+                tasks.put(None)
+        for proc in procs:
+            if proc.pid is not None:
+                proc.join(timeout=5.0)
+                if proc.is_alive():
+                    proc.terminate()
+                    proc.join()
+        tasks.cancel_join_thread()
+        results.cancel_join_thread()
+        tasks.close()
+        results.close()
+
+
 def render_frames(
     model: mujoco.MjModel,
     arrays: Mapping[str, np.ndarray],
@@ -81,17 +284,20 @@ def render_frames(
     shadows: bool = True,
     scene_option: mujoco.MjvOption | None = None,
     progress: bool = False,
+    workers: int | None = None,
 ) -> Iterator[np.ndarray]:
     """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``.
 
-    ``progress`` shows a tqdm bar of the frames on stderr (as the physics loop's).
+    ``progress`` shows a tqdm bar of the frames on stderr (as the physics loop's), counting
+    the frames of every worker. ``workers``: render processes (:func:`render_workers`;
+    ``None``/0 automatic, 1 in this process); the frames are the same either way.
     """
     # The offscreen buffer is a visual setting: enlarging it changes no physics.
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
-    data = mujoco.MjData(model)
-    camera = make_camera(model, cam)
+    make_camera(model, cam)  # a missing camera or body: ConfigError here, not in a worker
     indices = frame_indices(arrays["time"], fps, playback_speed)
+    n_workers = render_workers(len(indices), workers)
     bar = tqdm(
         total=len(indices),
         disable=not progress,
@@ -100,13 +306,19 @@ def render_frames(
         mininterval=0.5,
         leave=False,
     )
-    with bar, mujoco.Renderer(model, height=height, width=width) as renderer:
-        for i in indices:
-            replay(model, arrays, int(i), data)
-            renderer.update_scene(data, camera=camera, scene_option=scene_option)
-            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
-            yield renderer.render().copy()
-            bar.update()
+    with bar:
+        if n_workers > 1:
+            gl_threads = max(1, available_cores() // n_workers)
+            init_args = (cam, width, height, shadows, _options_state(scene_option), gl_threads)
+            yield from _parallel_frames(model, arrays, indices, n_workers, init_args, bar)
+            return
+        one = _FrameRenderer(model, arrays, cam, width, height, shadows, scene_option)
+        try:
+            for i in indices:
+                yield one.frame(int(i))
+                bar.update()
+        finally:
+            one.close()
 
 
 def write_video(path: Path, frames: Iterator[np.ndarray], fps: int) -> int:

@@ -21,7 +21,7 @@
     <geom name="floor" size="40 40 0.05" type="plane" contype="0" conaffinity="0" material="grid"/>
     <light name="key_light" pos="0 0 60" type="directional"/>
     <body name="trunk" pos="0 0 6" quat="0.5 0.5 0.5 0.5">
-      <geom name="trunk_geom" size="2 0.5 1.4" pos="0 0 -1.6" type="box" contype="0" conaffinity="0" rgba="0.45 0.3 0.18 0.35" density="0"/>
+      <geom name="trunk_geom" size="2 0.75 1.5" pos="0 0 -1.5" type="box" contype="0" conaffinity="0" rgba="0.45 0.3 0.18 0.35" density="0"/>
       <site name="coxa_centre" size="0.04" rgba="1 1 0.2 1"/>
       <site name="dvc_q" size="0.02" pos="1 -1.21149 -0.141911" group="3"/>
       <site name="dvc_a_q" size="0.02" pos="0.893145 -0.0890555 -0.527387" group="3"/>
@@ -47,7 +47,7 @@
       <body name="coxa">
         <inertial pos="0 0 0" mass="2" diaginertia="0.01152 0.01152 0.01152"/>
         <joint name="phi0" range="-0.8 0.8" axis="0 1 0"/>
-        <geom name="coxa_geom" size="0.12" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 1" density="0"/>
+        <geom name="coxa_geom" size="0.5" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 0.45" density="0"/>
         <site name="dvc_r" size="0.02" pos="1 1.21149 0.141911" group="3"/>
         <site name="dvc_a_r" size="0.02" pos="1.03722 0.0890555 0.00423285" group="3"/>
         <site name="dvc_1_q" size="0.02" pos="0.118166 0.258145 1.02029" group="3"/>
@@ -76,7 +76,7 @@
         <body name="prefemur">
           <inertial pos="0 0 0.5709" mass="2" diaginertia="0.219085 0.219085 0.0036"/>
           <joint name="phi1" range="-1.6 1.6" axis="-1 0 0"/>
-          <geom name="prefemur_geom" size="0.054 0.5709" pos="0 0 0.5709" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 1" density="0"/>
+          <geom name="prefemur_geom" size="0.5 0.5709" pos="0 0 0.5709" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 0.45" density="0"/>
           <site name="lev_tr_a_q" size="0.02" pos="0.6 0.3 0.2" group="3"/>
           <site name="lev_tr_b_q" size="0.02" pos="-0.6 0.3 0.2" group="3"/>
           <site name="fl_ti_E_q" size="0.02" pos="0.0877685 0.763767 0.457938" group="3"/>
@@ -92,7 +92,7 @@
           <body name="femur" pos="0 0 1.1418">
             <inertial pos="0 0 0.55575" mass="2.5" diaginertia="0.259632 0.259632 0.0045"/>
             <joint name="phi2" range="-1.6 1.6" axis="-1 0 0"/>
-            <geom name="femur_geom" size="0.048 0.55575" pos="0 0 0.55575" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 1" density="0"/>
+            <geom name="femur_geom" size="0.5 0.55575" pos="0 0 0.55575" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 0.45" density="0"/>
             <site name="pr_ta_E_q" size="0.02" pos="0.091774 0.781485 2.17473" group="3"/>
             <site name="fl_ta_E_q" size="0.02" pos="0.000821425 1.15707 1.29306" group="3"/>
             <site name="pr_ta_l_E_q" size="0.02" pos="0.000901385 1.02159 1.15797" group="3"/>
@@ -112,7 +112,7 @@
             <body name="tibia" pos="0 0 1.1115">
               <inertial pos="0 0 0.4329" mass="1.7" diaginertia="0.107725 0.107725 0.00306"/>
               <joint name="phi3" range="-1.6 1.6" axis="-1 0 0"/>
-              <geom name="tibia_geom" size="0.042 0.4329" pos="0 0 0.4329" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 1" density="0"/>
+              <geom name="tibia_geom" size="0.5 0.4329" pos="0 0 0.4329" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 0.45" density="0"/>
               <site name="re_ti_E_q" size="0.02" pos="0.103921 1.09349 0.515409" group="3"/>
               <site name="fl_ti_E_r" size="0.02" pos="-0.0877685 1.1944 0.276948" group="3"/>
               <site name="re_ti_l_q" size="0.02" pos="0.13267 1.18771 0.996602" group="3"/>
@@ -120,7 +120,7 @@
               <body name="tarsus" pos="0 0 0.8658">
                 <inertial pos="0 0 0.70595" mass="1" diaginertia="0.167022 0.167022 0.0018"/>
                 <joint name="phi4" range="-1.6 1.6" axis="-1 0 0"/>
-                <geom name="tarsus_geom" size="0.036 0.70595" pos="0 0 0.70595" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 1" density="0"/>
+                <geom name="tarsus_geom" size="0.5 0.70595" pos="0 0 0.70595" quat="0 1 0 0" type="capsule" contype="0" conaffinity="0" rgba="0.78 0.55 0.25 0.45" density="0"/>
                 <site name="tip" size="0.05" pos="0 0 1.4119" rgba="1 0.2 0.2 1"/>
                 <site name="pr_ta_E_r" size="0.02" pos="-0.091774 0.656901 0.326388" group="3"/>
                 <site name="re_ti_E_r" size="0.02" pos="-0.103921 0.865159 0.754979" group="3"/>

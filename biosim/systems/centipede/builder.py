@@ -44,6 +44,7 @@ _AXIS_PHI0 = [0.0, 1.0, 0.0]
 _AXIS_INPLANE = [-1.0, 0.0, 0.0]
 _TENDON_WIDTH_MM = 0.012
 _SEGMENT_RGBA = [0.78, 0.55, 0.25, 1.0]
+_ENVELOPE_RGBA = [0.78, 0.55, 0.25, 0.45]  # limb segments translucent: muscles show inside
 _INPUT_RGBA = [0.9, 0.15, 0.15, 1.0]
 _PASSIVE_RGBA = [0.35, 0.55, 0.85, 0.8]
 _HIDDEN_GROUP = 3  # tendon group MuJoCo does not draw by default (draw_passive_tendons off)
@@ -97,11 +98,12 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
         name=names.TRUNK, pos=[0.0, 0.0, TRUNK_HEIGHT_MM], quat=_quat(PAPER_TO_WORLD)
     )
     trunk.info = "centipede.builder: fixed trunk frame = the paper's (x, y, z)"
+    env = muscles.envelopes(p)
     trunk.add_geom(
         name=names.TRUNK_GEOM,
         type=mujoco.mjtGeom.mjGEOM_BOX,
-        pos=[0.0, 0.0, -1.6],
-        size=[2.0, 0.5, 1.4],
+        pos=env[muscles.TRUNK].pos.tolist(),
+        size=env[muscles.TRUNK].size.tolist(),
         rgba=[0.45, 0.3, 0.18, 0.35],
         contype=0,
         conaffinity=0,
@@ -118,8 +120,8 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
     coxa.add_geom(
         name=names.COXA_GEOM,
         type=mujoco.mjtGeom.mjGEOM_SPHERE,
-        size=[rc, 0, 0],
-        rgba=_SEGMENT_RGBA,
+        size=[env[names.COXA].size[0], 0, 0],
+        rgba=_ENVELOPE_RGBA,
         contype=0,
         conaffinity=0,
         density=0,
@@ -144,8 +146,8 @@ def _build_limb(spec: mujoco.MjSpec, p: CentipedeParams) -> None:
             name=names.segment_geom(seg),
             type=mujoco.mjtGeom.mjGEOM_CAPSULE,
             fromto=[0, 0, 0, 0, 0, length],
-            size=[r * (1.0 - 0.1 * i), 0, 0],
-            rgba=_SEGMENT_RGBA,
+            size=[env[seg].size[0], 0, 0],
+            rgba=_ENVELOPE_RGBA,
             contype=0,
             conaffinity=0,
             density=0,

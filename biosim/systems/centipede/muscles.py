@@ -234,3 +234,144 @@ def is_origin_proximal(m: Muscle, params: CentipedeParams) -> bool:
 def gamma_from_unit(m: Muscle) -> float:
     """arccos(u_z) of Appendix C (the consistent Appendix D gamma)."""
     return math.acos(max(-1.0, min(1.0, float(m.unit[2]))))
+
+
+# --- Drawn segment envelopes and the placement residual (display only) ----------------------
+#
+# The muscle ends above are placed for the mechanics (rest vector = Appendix A, lever arm =
+# attachment_offset_mm); the drawn segments are then sized around them [C]: each envelope is
+# just large enough to hold its segment's muscle ends, capped at a plausible anatomical size
+# (README "Muscles -> tendons"). Visual geoms only (contype = conaffinity = 0, density 0 on
+# bodies with explicit inertia), so the physics does not depend on them (tested).
+
+#: Trunk box (paper frame, mm) [C]: lateral half-width 2.0 mm (4 mm wide trunk), reaching
+#: 3.0 mm into the body; its distal face is the body wall at the coxa joint (z = 0) at the
+#: most, and its dorso-ventral half-height is capped at 0.75 mm (a 1.5 mm thick trunk).
+TRUNK_HALF_WIDTH_MM = 2.0
+TRUNK_INNER_Z_MM = -3.0
+TRUNK_WALL_Z_MM = 0.0
+TRUNK_MAX_HALF_HEIGHT_MM = 0.75
+#: Smallest drawn sizes (mm): the previous drawing (trunk 0.5 mm half-height, distal face at
+#: z = -0.2; coxa 0.12 mm, links 0.06 (1 - 0.1 i) mm) where no muscle end needs more.
+_TRUNK_MIN_HALF_HEIGHT_MM = 0.5
+_TRUNK_MIN_WALL_Z_MM = -0.2
+_MIN_RADIUS_MM = 0.05
+
+
+@dataclasses.dataclass(frozen=True)
+class Envelope:
+    """The drawn shape of one segment, in that segment's body frame (mm).
+
+    Attributes:
+        segment: ``trunk``, ``coxa``, ``prefemur`` .. ``tarsus``.
+        kind: ``box`` (trunk), ``sphere`` (coxa, at the joint), ``capsule`` (a link, along its
+            axis from 0 to ``length``).
+        pos: box centre (zero for the others).
+        size: box half-sizes; sphere/capsule radius in ``size[0]``.
+        length: capsule axis length (the link length), 0 otherwise.
+        needed: the size that would contain every muscle end (same layout as ``size``).
+    """
+
+    segment: str
+    kind: str
+    pos: np.ndarray
+    size: np.ndarray
+    length: float
+    needed: np.ndarray
+
+
+def segment_ends(params: CentipedeParams) -> dict[str, list[tuple[str, np.ndarray]]]:
+    """Muscle ends per segment, ``(site name, position in the segment's body frame)``.
+
+    The body frames are the Eq. 3 frame shifted to the start of each link (trunk and coxa: the
+    origin), exactly as the builder places the sites.
+    """
+    z0 = dict(zip(names.SEGMENTS[1:], joint_z_mm(params)[1:], strict=True))
+    z0.update({TRUNK: 0.0, "coxa": 0.0})
+    out: dict[str, list[tuple[str, np.ndarray]]] = {s: [] for s in (TRUNK, *names.SEGMENTS)}
+    for m in load_muscles():
+        prox, dist = attachment_points(m, params)
+        q_prox = is_origin_proximal(m, params)
+        ends = (
+            (
+                names.origin_site(m.name),
+                m.proximal if q_prox else m.distal,
+                prox if q_prox else dist,
+            ),
+            (
+                names.insertion_site(m.name),
+                m.distal if q_prox else m.proximal,
+                dist if q_prox else prox,
+            ),
+        )
+        for site, seg, pt in ends:
+            out[seg].append((site, pt - np.array([0.0, 0.0, z0[seg]])))
+    return out
+
+
+def _axis_distance(p: np.ndarray, length: float) -> np.ndarray:
+    """Distance of points p (n, 3) from the segment 0..length of the local z axis."""
+    z = np.clip(p[:, 2], 0.0, length)
+    return np.linalg.norm(p - np.c_[np.zeros((len(p), 2)), z], axis=1)
+
+
+def envelopes(params: CentipedeParams) -> dict[str, Envelope]:
+    """The drawn envelope of every segment (see the module comment above; [C])."""
+    ends = {s: np.array([p for _, p in e]) for s, e in segment_ends(params).items()}
+    cap = params.envelope_max_radius_mm
+    t = ends[TRUNK]
+    h_need = float(np.abs(t[:, 1]).max())
+    z_need = float(t[:, 2].max())
+    half_h = min(max(h_need, _TRUNK_MIN_HALF_HEIGHT_MM), TRUNK_MAX_HALF_HEIGHT_MM)
+    wall = min(max(z_need, _TRUNK_MIN_WALL_Z_MM), TRUNK_WALL_Z_MM)
+    half_w = max(TRUNK_HALF_WIDTH_MM, float(np.abs(t[:, 0]).max()))
+    env = {
+        TRUNK: Envelope(
+            TRUNK,
+            "box",
+            np.array([0.0, 0.0, 0.5 * (TRUNK_INNER_Z_MM + wall)]),
+            np.array([half_w, half_h, 0.5 * (wall - TRUNK_INNER_Z_MM)]),
+            0.0,
+            np.array([float(np.abs(t[:, 0]).max()), h_need, z_need]),
+        )
+    }
+    r_coxa = float(np.linalg.norm(ends["coxa"], axis=1).max())
+    env["coxa"] = Envelope(
+        "coxa",
+        "sphere",
+        np.zeros(3),
+        np.array([min(max(r_coxa, _MIN_RADIUS_MM), cap), 0.0, 0.0]),
+        0.0,
+        np.array([r_coxa, 0.0, 0.0]),
+    )
+    for seg, length in zip(names.SEGMENTS[1:], params.links_mm, strict=True):
+        r = float(_axis_distance(ends[seg], length).max()) if len(ends[seg]) else 0.0
+        env[seg] = Envelope(
+            seg,
+            "capsule",
+            np.zeros(3),
+            np.array([min(max(r, _MIN_RADIUS_MM), cap), 0.0, 0.0]),
+            float(length),
+            np.array([r, 0.0, 0.0]),
+        )
+    return env
+
+
+def outside_distance(env: Envelope, p: np.ndarray) -> np.ndarray:
+    """Distance (mm) of points p (n, 3, body frame) outside the envelope; 0 on or inside."""
+    p = np.atleast_2d(p)
+    if env.kind == "box":
+        return np.linalg.norm(np.maximum(np.abs(p - env.pos) - env.size, 0.0), axis=1)
+    if env.kind == "sphere":
+        return np.maximum(np.linalg.norm(p - env.pos, axis=1) - env.size[0], 0.0)
+    return np.maximum(_axis_distance(p, env.length) - env.size[0], 0.0)
+
+
+def placement_residual(params: CentipedeParams) -> dict[str, float]:
+    """Site name -> distance (mm) of that muscle end outside its segment's drawn envelope."""
+    env = envelopes(params)
+    return {
+        site: float(outside_distance(env[seg], p)[0])
+        for seg, items in segment_ends(params).items()
+        for site, p in items
+    }

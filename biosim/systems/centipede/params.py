@@ -52,7 +52,12 @@ class CentipedeParams:
             default: a muscle only pulls, range [0, max_tension]. On is the paper's signed
             force law (its spring-damper element and f = m l'' act both ways), README
             "Pull-only".
-        segment_radius_mm: drawn radius of the links (display only).
+        segment_radius_mm: radius in the links' thin-rod inertia (m r^2/4, m r^2/2) and the
+            coxa's sphere inertia (radius 2r); no longer the drawn radius.
+        envelope_max_radius_mm: cap on the drawn radius of the coxa sphere and the link
+            capsules (display only) [C]: each is drawn just large enough to hold its muscle
+            ends, at most this (0.5 mm: a 1 mm thick segment on the 4.5 mm limb), README
+            "Muscles -> tendons".
         draw_passive_tendons: draw the 43 passive muscles (display only). Off puts them in
             tendon group 3, which MuJoCo does not draw by default, so the video shows the
             two input muscles (red) alone; the physics is unchanged.
@@ -87,6 +92,7 @@ class CentipedeParams:
     max_tension: bounded(1e-6, 1e12) = 600.0
     inputs_push: Bool = False
     segment_radius_mm: bounded(1e-4, 10.0) = 0.06
+    envelope_max_radius_mm: bounded(0.05, 10.0) = 0.5
     draw_passive_tendons: Bool = True
 
     @property

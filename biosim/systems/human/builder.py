@@ -236,4 +236,37 @@ def build(params: HumanParams, variant: str = "orthosis") -> mujoco.MjSpec:
             ctrlrange=[-lim, lim],
             ctrllimited=True,
         ).info = f"human.builder: upper-body servo at {j}"
+    if p.walk_aids:
+        _walk_aids(spec, p)
     return spec
+
+
+#: Assisted-walking motors on the pelvis free joint: name -> (free-joint DOF, limit field).
+#: The free joint's translations are world axes; its rotations are the pelvis body axes.
+WALK_AID_DOFS = {
+    names.HARNESS: (2, "harness_force_limit_n"),
+    names.stabiliser("y"): (1, "stabiliser_force_limit_n"),
+    names.stabiliser("roll"): (3, "stabiliser_torque_limit_n_m"),
+    names.stabiliser("pitch"): (4, "stabiliser_torque_limit_n_m"),
+    names.stabiliser("yaw"): (5, "stabiliser_torque_limit_n_m"),
+}
+
+
+def _walk_aids(spec: mujoco.MjSpec, p: HumanParams) -> None:
+    """The body-weight-support harness (lift only, 0..limit) and the pelvis stabiliser
+    (README "Assisted walking"): motors with a 6-vector gear on the pelvis free joint."""
+    for name, (dof, field) in WALK_AID_DOFS.items():
+        lim = float(getattr(p, field))
+        gear = [0.0] * 6
+        gear[dof] = 1.0
+        lo = 0.0 if name == names.HARNESS else -lim
+        spec.add_actuator(
+            name=name,
+            target=names.ROOT,
+            trntype=mujoco.mjtTrn.mjTRN_JOINT,
+            gear=gear,
+            ctrlrange=[lo, lim],
+            ctrllimited=True,
+            forcerange=[lo, lim],
+            forcelimited=True,
+        ).info = f"human.builder: walking aid on the pelvis free joint, DOF {dof}"

@@ -148,3 +148,12 @@ def toe_tip(side: str) -> str:
 def heel_site(side: str) -> str:
     """Site at the back of the heel (sole level)."""
     return f"heel_end_{side}"
+
+
+#: Body-weight-support harness motor (vertical force on the pelvis free joint).
+HARNESS = "harness_bws"
+
+
+def stabiliser(axis: str) -> str:
+    """Pelvis stabiliser motor on the free joint's ``y``, ``roll``, ``pitch`` or ``yaw``."""
+    return f"stabiliser_{axis}"

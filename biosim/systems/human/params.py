@@ -162,6 +162,14 @@ class HumanParams:
         floor_contact: feet and body collide with the floor (off for the walking inverse
             dynamics, where the pelvis residual carries the ground reaction).
         gravity_m_per_s2: g.
+        walk_aids: add the assisted-walking devices on the pelvis free joint (README
+            "Assisted walking"): the body-weight-support harness (one vertical force motor,
+            ``harness_bws``) and the pelvis stabiliser (a lateral force motor and roll,
+            pitch and yaw torque motors, ``stabiliser_*``); off: the model is unchanged.
+        harness_force_limit_n: force limit of the harness motor (choice: 400 N, about 65 %
+            of body weight).
+        stabiliser_force_limit_n: lateral stabiliser force limit (choice).
+        stabiliser_torque_limit_n_m: roll/pitch/yaw stabiliser torque limit (choice).
     """
 
     hip_offset_x_m: bounded(-0.2, 0.2) = 0.0
@@ -195,6 +203,10 @@ class HumanParams:
     wrist_torque_limit_n_m: bounded(0.1, 1e3) = 8.0
     floor_contact: Bool = True
     gravity_m_per_s2: bounded(1e-3, 1e3) = 9.81
+    walk_aids: Bool = False
+    harness_force_limit_n: bounded(1.0, 1e4) = 400.0
+    stabiliser_force_limit_n: bounded(1.0, 1e4) = 150.0
+    stabiliser_torque_limit_n_m: bounded(1.0, 1e4) = 80.0
 
     def torque_limit(self, joint: str) -> float:
         """Actuator limit (N m) of the servo or motor on ``joint``."""

@@ -16,7 +16,7 @@ from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
-from biosim.systems.human import names, opensim
+from biosim.systems.human import names, opensim, walking
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
 from biosim.systems.human.controllers import (
     GaitPlaybackConfig,
@@ -80,7 +80,7 @@ def signals(model: mujoco.MjModel, params: HumanParams, variant: str) -> dict[st
         "com_m": lambda m, d: d.subtree_com[root].copy(),
         "pelvis_pos_m": lambda m, d: d.xpos[root].copy(),
         "sole_corners_xy_m": sole_corners,
-    }
+    } | walking.ankle_signal(model, params, variant)
 
 
 def _weight(run: RunData) -> float:
@@ -180,6 +180,8 @@ def metrics(run: RunData) -> dict[str, Any]:
     """Standing (forward) or walking inverse dynamics (prescribed), by the controller."""
     if run.config.controller_name == "gait_playback":
         return _walk_metrics(run)
+    if run.config.controller_name == "assisted_walk":
+        return walking.walk_metrics(run)
     return _stand_metrics(run)
 
 
@@ -311,13 +313,18 @@ SYSTEM = SystemEntry(
             make_gait_playback,
             "prescribed motion: [perry] normal gait on both legs, inverse dynamics",
         ),
+        "assisted_walk": ControllerEntry(
+            walking.AssistedWalkConfig,
+            walking.make_assisted_walk,
+            "walking: [perry] hip/knee tracking by the orthosis, optional harness + stabiliser",
+        ),
     },
     default_controller="lqr_stand",
     sim_defaults=SimConfig(duration_s=3.0, timestep_s=1e-3, ctrl_dt_s=1e-3),
     camera=CameraConfig(mode="track", body="pelvis", distance=3.0, azimuth_deg=120.0),
     signals=signals,
     metrics=metrics,
-    paper_checks=PAPER_CHECKS,
+    paper_checks=PAPER_CHECKS + walking.WALK_CHECKS,
     plots=plots,
     extras=opensim.export,
     contact_groups=contact_groups,

@@ -245,3 +245,102 @@ def test_smaller_lever_arms_would_oscillate() -> None:
         ]
     )
     assert np.abs(np.linalg.eigvals(A).imag).max() > 1e-3
+
+
+#: Placement residual at the default envelopes (README "Muscles -> tendons"): muscle ends
+#: outside their segment's drawn envelope, of 90; median over all 90 ends and worst (mm).
+#: Not 0: the ends hold the validated 1 mm lever arms, the envelopes are capped at a 0.5 mm
+#: radius (a 1 mm thick segment) [C]; containing them needs radii of 1.0-2.1 mm.
+RESIDUAL_N_OUTSIDE = 72
+RESIDUAL_MEDIAN_MM = 0.5333
+RESIDUAL_WORST_MM = 1.5712
+RESIDUAL_TOL_MM = 1e-4
+#: "On or inside" tolerance (mm).
+INSIDE_TOL_MM = 1e-6
+#: Uncapped radius that holds every coxa and link end (mm): the largest needed, coxa 2.071.
+UNCAPPED_RADIUS_MM = 2.1
+
+
+def _model_residual(m: mujoco.MjModel) -> dict[str, float]:
+    """Distance of every muscle site outside the drawn geom of its body, from the compiled
+    model's geoms (independent of muscles.outside_distance)."""
+    out = {}
+    for s in range(m.nsite):
+        name = m.site(s).name
+        if not (name.endswith("_q") or name.endswith("_r")):
+            continue
+        b = m.site_bodyid[s]
+        (g,) = [g for g in range(m.ngeom) if m.geom_bodyid[g] == b]
+        rot = m.geom_quat[g]
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, rot)
+        p = mat.reshape(3, 3).T @ (m.site_pos[s] - m.geom_pos[g])  # geom frame
+        size = m.geom_size[g]
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+            d = float(np.linalg.norm(np.maximum(np.abs(p) - size, 0.0)))
+        elif m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
+            d = max(float(np.linalg.norm(p)) - size[0], 0.0)
+        else:
+            assert m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+            axis = np.array([0.0, 0.0, np.clip(p[2], -size[1], size[1])])
+            d = max(float(np.linalg.norm(p - axis)) - size[0], 0.0)
+        out[name] = d
+    return out
+
+
+def test_placement_residual_of_the_drawn_envelopes(limb) -> None:
+    m, _ = limb
+    res = _model_residual(m)
+    assert len(res) == 90
+    ref = muscles.placement_residual(P)
+    assert set(ref) == set(res)
+    for k, v in res.items():
+        assert abs(v - ref[k]) < 1e-9, k
+    v = np.array(list(res.values()))
+    assert int((v > INSIDE_TOL_MM).sum()) == RESIDUAL_N_OUTSIDE
+    assert abs(float(np.median(v)) - RESIDUAL_MEDIAN_MM) < RESIDUAL_TOL_MM
+    assert abs(float(v.max()) - RESIDUAL_WORST_MM) < RESIDUAL_TOL_MM
+    for g in range(m.ngeom):
+        if m.geom_bodyid[g] > 0:  # every drawn segment is capped at a 0.5 mm radius or half-height
+            assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0
+            r = m.geom_size[g][1 if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX else 0]
+            assert r <= max(P.envelope_max_radius_mm, muscles.TRUNK_MAX_HALF_HEIGHT_MM) + 1e-12
+
+
+def test_uncapped_envelopes_contain_every_limb_end() -> None:
+    # With the cap lifted the coxa sphere and link capsules hold every end (on or inside); what
+    # stays outside are trunk ends beyond the body wall (z > 0) or the 1.5 mm trunk height.
+    m = build(CentipedeParams(envelope_max_radius_mm=UNCAPPED_RADIUS_MM), "limb").compile()
+    res = _model_residual(m)
+    trunk = m.body(names.TRUNK).id
+    for s in range(m.nsite):
+        name = m.site(s).name
+        if name in res and m.site_bodyid[s] != trunk:
+            assert res[name] <= INSIDE_TOL_MM, name
+    needed = {s: e.needed[0] for s, e in muscles.envelopes(P).items() if s != muscles.TRUNK}
+    assert max(needed.values()) < UNCAPPED_RADIUS_MM
+    assert min(needed.values()) > 2 * P.envelope_max_radius_mm - 0.1  # > 0.9 mm everywhere
+
+
+def test_drawn_envelopes_do_not_change_the_physics() -> None:
+    ref = build(P, "limb").compile()
+    for cap in (0.05, UNCAPPED_RADIUS_MM):
+        m = build(CentipedeParams(envelope_max_radius_mm=cap), "limb").compile()
+        assert not np.array_equal(m.geom_size, ref.geom_size)
+        for field in (
+            "body_mass",
+            "body_inertia",
+            "body_ipos",
+            "body_iquat",
+            "body_pos",
+            "body_quat",
+            "site_pos",
+            "site_quat",
+            "site_bodyid",
+            "tendon_stiffness",
+            "tendon_damping",
+            "tendon_lengthspring",
+            "jnt_pos",
+            "jnt_axis",
+        ):
+            np.testing.assert_array_equal(getattr(m, field), getattr(ref, field), err_msg=field)

@@ -1,0 +1,92 @@
+"""Assisted and free walking under the orthosis (configs/human_walk*.yaml, walking.py)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from biosim.config import load_config
+from biosim.runner import run_experiment
+from biosim.systems.human import names
+from biosim.systems.human.walking import AssistedWalk, count_steps
+
+CONFIGS = Path(__file__).resolve().parents[4] / "configs"
+
+
+def _run(name: str, **over):
+    over = {"output.video": "false"} | over
+    cfg = load_config(CONFIGS / name, [f"{k}={v}" for k, v in over.items()])
+    return run_experiment(cfg, write=False)
+
+
+def _gates(result) -> dict:
+    return {row["name"]: row for row in result.checks}
+
+
+def test_harness_carries_the_stated_fraction_within_its_limit() -> None:
+    res = _run("human_walk.yaml", **{"sim.duration_s": "0.5"})
+    m = res.run.model
+    mg = float(m.body_subtreemass[1] * np.linalg.norm(m.opt.gravity))
+    f = res.run.arrays["actuator_force"][:, m.actuator(names.HARNESS).id]
+    np.testing.assert_allclose(f, 0.3 * mg, rtol=1e-12)  # recorded every sample
+    assert f.max() < res.run.params.harness_force_limit_n
+    r = res.metrics["results"]
+    assert r["harness_force_mean_over_weight"] == pytest.approx(0.3)
+    assert set(r["aids"]) == {names.HARNESS, *(names.stabiliser(a) for a in
+                                                ("y", "roll", "pitch", "yaw"))}  # fmt: skip
+
+
+def test_free_walk_has_no_aids_and_only_reports() -> None:
+    res = _run("human_walk_free.yaml", **{"sim.duration_s": "0.3"})
+    assert names.HARNESS not in {res.run.model.actuator(i).name
+                                 for i in range(res.run.model.nu)}  # fmt: skip
+    rows = _gates(res)
+    assert rows["walk_free_steps"]["kind"] == "report"
+    assert "walk_steps" not in rows
+
+
+def _stance_force(t: np.ndarray, intervals) -> np.ndarray:
+    f = np.zeros_like(t)
+    for a, b in intervals:
+        f[(t >= a) & (t < b)] = 300.0
+    return f
+
+
+def test_steps_are_counted_from_touchdown_events() -> None:
+    t = np.arange(0.0, 6.0, 1e-3)
+    # right: stance from the start, touchdowns at 1.0, 2.0, 3.0; a 20 ms re-contact at 3.32
+    # (after a 20 ms lift: not a step); left: touchdowns at 0.5, 1.5, 2.5, 3.5
+    fr = _stance_force(t, [(0.0, 0.7), (1.0, 1.7), (2.0, 2.7), (3.0, 3.3), (3.32, 3.34)])
+    fl = _stance_force(t, [(0.5, 1.2), (1.5, 2.2), (2.5, 3.2), (3.5, 4.2)])
+    steps = count_steps(t, {"r": fr, "l": fl}, 5.0, 1.0, min_swing_s=0.15)
+    assert [s for _, s in steps] == ["l", "r", "l", "r", "l", "r", "l"]
+    assert [round(x, 3) for x, _ in steps] == [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]
+    # without the swing filter the scuff is a touchdown but the same foot: not a new step
+    assert len(count_steps(t, {"r": fr, "l": fl}, 5.0, 1.0)) == 7
+    # a fall at 2.2 s cuts the count
+    assert len(count_steps(t, {"r": fr, "l": fl}, 5.0, 1.0, until_s=2.2)) == 4
+    # one foot only: a single step however often it touches down
+    assert len(count_steps(t, {"r": fr, "l": np.zeros_like(t)}, 5.0, 1.0)) == 1
+
+
+def test_zero_orthosis_torque_falls_and_the_gates_fail(monkeypatch) -> None:
+    # The harness and stabiliser stay on; the orthosis and servos give no torque.
+    orig = AssistedWalk.__call__
+
+    def aids_only(self, model, data):
+        u = orig(self, model, data)
+        keep = np.zeros(model.nu, dtype=bool)
+        for n in (names.HARNESS, *(names.stabiliser(a) for a in ("y", "roll", "pitch", "yaw"))):
+            keep[model.actuator(n).id] = True
+        return np.where(keep, u, 0.0)
+
+    monkeypatch.setattr(AssistedWalk, "__call__", aids_only)
+    res = _run("human_walk.yaml", **{"sim.duration_s": "2.0"})
+    rows = _gates(res)
+    r = res.metrics["results"]
+    assert not r["balance_kept"]
+    assert r["pelvis_height_min_over_standing"] < 0.8
+    assert not rows["walk_pelvis_height"]["passed"]
+    assert not rows["walk_steps"]["passed"]
