@@ -35,6 +35,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from biosim.config import load_config  # noqa: E402
+from biosim.core.inverse import PrescribedMotion  # noqa: E402
 from biosim.core.loop import simulate  # noqa: E402
 from biosim.core.record import Recorder  # noqa: E402
 from biosim.runner import build_model, prepare  # noqa: E402
@@ -65,7 +66,10 @@ def bench_config(path: str, max_duration: float, repeats: int) -> dict:
         bare.append(time.perf_counter() - t0)
 
         data, controller, _ = prepare(cfg, model)
-        rec = Recorder(model, cfg.sim.n_control_steps + 1)
+        # A prescribed-motion run (inverse dynamics per sample) records qacc; its "loop" is
+        # mj_inverse per sample, not mj_step, so loop/bare compares two different things.
+        prescribed = isinstance(controller, PrescribedMotion)
+        rec = Recorder(model, cfg.sim.n_control_steps + 1, record_qacc=prescribed)
         outcome = simulate(model, data, controller, cfg.sim, rec)
         if outcome.diverged:
             raise SystemExit(f"{path}: diverged during benchmark: {outcome.diverged}")
@@ -87,6 +91,7 @@ def bench_config(path: str, max_duration: float, repeats: int) -> dict:
         "nq": model.nq,
         "nv": model.nv,
         "nu": model.nu,
+        "mode": "prescribed" if prescribed else "forward",
     }
 
 
@@ -264,6 +269,7 @@ def main(argv: list[str] | None = None) -> int:
             f"{Path(r['config']).name:38} {r['physics_steps']:>11d} "
             f"{r['bare_steps_per_s']:>11.0f} {r['loop_steps_per_s']:>11.0f} "
             f"{r['loop_over_bare']:>11.2f} {r['realtime_factor']:>11.2f}"
+            + ("  (prescribed: mj_inverse per sample)" if r["mode"] == "prescribed" else "")
         )
     machine = {
         "cpu": _cpu_name(),
