@@ -18,7 +18,6 @@ A diverged run still gives a complete comparison directory; its comparison check
 from __future__ import annotations
 
 import dataclasses
-import datetime as _dt
 import json
 import math
 import re
@@ -38,7 +37,14 @@ from biosim.core.record import Recorder, RunDirectory, column_names, derive, wri
 from biosim.core.schema import ExperimentConfig
 from biosim.errors import ConfigError
 from biosim.registry import SYSTEMS
-from biosim.runner import RunResult, build_model, prepare, run_experiment, system_signals
+from biosim.runner import (
+    RunResult,
+    build_model,
+    prepare,
+    run_experiment,
+    system_signals,
+    unique_dir,
+)
 
 __all__ = [
     "ComparePlan",
@@ -120,13 +126,7 @@ def _stem(cfg: ExperimentConfig) -> str:
 
 def default_out_dir(cfg_a: ExperimentConfig, cfg_b: ExperimentConfig) -> Path:
     """``<output.dir of A>/compare-<stem A>-vs-<stem B>-<timestamp>`` (made unique)."""
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(cfg_a.output.dir) / f"compare-{_stem(cfg_a)}-vs-{_stem(cfg_b)}-{stamp}"
-    path, k = base, 1
-    while path.exists():
-        k += 1
-        path = base.with_name(f"{base.name}-{k}")
-    return path
+    return unique_dir(Path(cfg_a.output.dir), f"compare-{_stem(cfg_a)}-vs-{_stem(cfg_b)}")
 
 
 def plan_comparison(

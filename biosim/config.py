@@ -40,7 +40,7 @@ from biosim.core.schema import (
 from biosim.errors import ConfigError
 from biosim.registry import SYSTEMS, SystemEntry
 
-__all__ = ["apply_overrides", "load_config", "read_yaml_file", "resolve"]
+__all__ = ["apply_overrides", "load_config", "read_yaml_file", "resolve", "set_key"]
 
 
 _TOP_KEYS = ("system", "variant", "seed", "params", "initial", "controller", "sim", "output")
@@ -104,16 +104,26 @@ def apply_overrides(data: dict[str, Any], overrides: Sequence[str]) -> dict[str,
             raise ConfigError(
                 path, raw, "a YAML scalar, list or mapping: " + _yaml_problem(exc)
             ) from None
-        node = out
-        for i, k in enumerate(keys[:-1]):
-            nxt = node.get(k)
-            if nxt is None:
-                nxt = node[k] = {}
-            if not isinstance(nxt, dict):
-                raise ConfigError(".".join(keys[: i + 1]), nxt, "a mapping to set keys into")
-            node = nxt
-        node[keys[-1]] = value
+        set_key(out, ".".join(keys), value)
     return out
+
+
+def set_key(data: dict[str, Any], key: str, value: Any) -> None:
+    """``data[a][b][c] = value`` for ``key = "a.b.c"``; missing mappings are created.
+
+    Raises:
+        ConfigError: a key on the path holds something other than a mapping.
+    """
+    keys = key.split(".")
+    node = data
+    for i, k in enumerate(keys[:-1]):
+        nxt = node.get(k)
+        if nxt is None:
+            nxt = node[k] = {}
+        if not isinstance(nxt, dict):
+            raise ConfigError(".".join(keys[: i + 1]), nxt, "a mapping to set keys into")
+        node = nxt
+    node[keys[-1]] = value
 
 
 def _merge(defaults: Mapping[str, Any], given: Any) -> Any:

@@ -196,15 +196,23 @@ def claim_run_dir(path: Path, key: str, value: object, unique: bool) -> tuple[Pa
         ) from None
 
 
-def default_run_dir(cfg: ExperimentConfig) -> Path:
-    stem = Path(cfg.source).stem if cfg.source else cfg.system
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(cfg.output.dir) / f"{stem}-{stamp}"
+def unique_dir(parent: Path, stem: str) -> Path:
+    """``parent/<stem>-<timestamp>``, with ``-2``, ``-3`` ... while that name exists.
+
+    The name is only a proposal: the caller claims it atomically (``os.mkdir``), so two
+    processes that pick the same name cannot both use it.
+    """
+    base = parent / f"{stem}-{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
     path, k = base, 1
     while path.exists():
         k += 1
         path = base.with_name(f"{base.name}-{k}")
     return path
+
+
+def default_run_dir(cfg: ExperimentConfig) -> Path:
+    """``<output.dir>/<config stem>-<timestamp>`` (made unique)."""
+    return unique_dir(Path(cfg.output.dir), Path(cfg.source).stem if cfg.source else cfg.system)
 
 
 def run_experiment(

@@ -42,7 +42,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import dataclasses
-import datetime as _dt
 import hashlib
 import io
 import itertools
@@ -57,10 +56,11 @@ from pathlib import Path
 from typing import Any
 
 from biosim.compare import flatten_metrics
-from biosim.config import read_yaml_file, resolve
+from biosim.config import read_yaml_file, resolve, set_key
 from biosim.core.record import reserve_run_dir, to_json
 from biosim.core.schema import ExperimentConfig
 from biosim.errors import BuildError, ConfigError, echo, one_line
+from biosim.runner import unique_dir
 
 __all__ = [
     "SweepCase",
@@ -291,20 +291,6 @@ def expand_cases(spec: Mapping[str, Any]) -> tuple[tuple[str, ...], list[tuple[s
     return tuple(owner), out
 
 
-def set_key(data: dict[str, Any], key: str, value: Any) -> None:
-    """``data[a][b][c] = value`` for ``key = "a.b.c"`` (as ``--set``; mappings created)."""
-    keys = key.split(".")
-    node = data
-    for i, k in enumerate(keys[:-1]):
-        nxt = node.get(k)
-        if nxt is None:
-            nxt = node[k] = {}
-        if not isinstance(nxt, dict):
-            raise ConfigError(".".join(keys[: i + 1]), nxt, "a mapping to set keys into")
-        node = nxt
-    node[keys[-1]] = value
-
-
 def _apply(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
     data = json.loads(json.dumps(base))  # a deep copy of plain YAML data
     for k, v in overrides.items():
@@ -313,13 +299,8 @@ def _apply(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, A
 
 
 def default_out_dir(source: str | Path, cfg: ExperimentConfig) -> Path:
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(cfg.output.dir) / f"sweep-{Path(source).stem}-{stamp}"
-    path, k = base, 1
-    while path.exists():
-        k += 1
-        path = base.with_name(f"{base.name}-{k}")
-    return path
+    """``<output.dir>/sweep-<sweep file stem>-<timestamp>`` (made unique)."""
+    return unique_dir(Path(cfg.output.dir), f"sweep-{Path(source).stem}")
 
 
 def plan_sweep(

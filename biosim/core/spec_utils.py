@@ -81,6 +81,25 @@ def add_floor(
     return g
 
 
+def add_joint_motor(
+    spec: mujoco.MjSpec, name: str, joint: str, ctrl_min: float, ctrl_max: float, info: str
+) -> mujoco.MjsActuator:
+    """A torque (or force) motor on one joint, its command limited to [ctrl_min, ctrl_max].
+
+    Every motor a builder adds has stated limits (energy honesty); ``info`` says which
+    builder and what the motor stands for, so compile errors point at it.
+    """
+    act = spec.add_actuator(
+        name=name,
+        target=joint,
+        trntype=mujoco.mjtTrn.mjTRN_JOINT,
+        ctrlrange=[ctrl_min, ctrl_max],
+        ctrllimited=True,
+    )
+    act.info = info
+    return act
+
+
 def set_inertia(
     body: mujoco.MjsBody,
     mass: float,

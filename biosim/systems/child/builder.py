@@ -152,13 +152,14 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
         for jname in names.sagittal(leg):
             if variant == "orthosis" and jname == names.knee("r"):
                 continue  # the cables drive this knee
-            spec.add_actuator(
-                name=names.motor(jname),
-                target=jname,
-                trntype=mujoco.mjtTrn.mjTRN_JOINT,
-                ctrlrange=[-p.motor_limit_n_m, p.motor_limit_n_m],
-                ctrllimited=True,
-            ).info = f"child.builder: sagittal moment at {jname} (inverse dynamics)"
+            spec_utils.add_joint_motor(
+                spec,
+                names.motor(jname),
+                jname,
+                -p.motor_limit_n_m,
+                p.motor_limit_n_m,
+                f"child.builder: sagittal moment at {jname} (inverse dynamics)",
+            )
     if variant == "orthosis":
         add_orthosis(spec, p)
     return spec
@@ -255,13 +256,14 @@ def add_orthosis(spec: mujoco.MjSpec, p: ChildParams) -> None:
         ten.wrap_site(f"{cable}_start")
         ten.wrap_geom(names.PULLEY, f"{cable}_side")
         ten.wrap_site(f"{cable}_end")
-        spec.add_actuator(
-            name=names.cable_motor(cable),
-            target=names.spool_joint(cable),
-            trntype=mujoco.mjtTrn.mjTRN_JOINT,
-            ctrlrange=[0.0, p.cable_motor_limit_n],
-            ctrllimited=True,
-        ).info = f"child.builder: motor pulling {cable} (N, pull only)"
+        spec_utils.add_joint_motor(
+            spec,
+            names.cable_motor(cable),
+            names.spool_joint(cable),
+            0.0,
+            p.cable_motor_limit_n,
+            f"child.builder: motor pulling {cable} (N, pull only)",
+        )
 
 
 def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:

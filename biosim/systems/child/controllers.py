@@ -12,19 +12,18 @@ swing, the right-hip servo on Table I's hip.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
 import mujoco
 import numpy as np
-from pydantic import Field, Strict
 
 from biosim.core.inverse import JointTrajectoryMotion
-from biosim.core.schema import params_dataclass
+from biosim.core.schema import bounded, params_dataclass
 from biosim.systems.child.params import ChildParams, cycle_period_s
 from biosim.systems.child.reference import Playback
 
 #: Cycle period override (s); 0 selects the age rule (0.80 s at 4 y ... 0.85 s at 7 y).
-Period = Annotated[float, Strict(), Field(ge=0.0, le=3.0, allow_inf_nan=False)]
+Period = bounded(0.0, 3.0)
 
 
 @params_dataclass

@@ -19,10 +19,9 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from typing import Annotated, ClassVar, Literal
+from typing import ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, Strict
 
 from biosim.common.anthropometry import load_table, scale_to_subject
 from biosim.core.randomize import PerturbationScale
@@ -98,7 +97,7 @@ PHASE_PERCENT = {
 }  # fmt: skip
 
 Age = Literal[4, 5, 6, 7]
-Scale = Annotated[float, Strict(), Field(ge=0.5, le=2.0, allow_inf_nan=False)]
+Scale = bounded(0.5, 2.0)
 
 
 def _age_fraction(age: int) -> float:

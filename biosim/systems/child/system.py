@@ -39,7 +39,7 @@ KNEE_JOINT = "M"
 #: The paper's "I-joint" ([child] Figs. 17-18): the first right-hip joint on our reading.
 I_JOINT = "I"
 #: Table I ranges: the spline through the table may exceed the 8 values between them;
-#: allowed relative excess (choice, from the issue).
+#: allowed relative excess (acceptance choice).
 RANGE_TOL = 0.05
 #: A recorded sample counts as "at" a phase time when it is this close (s).
 PHASE_TIME_TOL_S = 1e-9

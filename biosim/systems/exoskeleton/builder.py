@@ -131,11 +131,12 @@ def build(params: ExoParams, variant: str = "deformable") -> mujoco.MjSpec:
     # Motors in the paper's link order (ctrl[i - 1] is M_i), after the tree is built.
     for i in range(1, 13):
         lim = p.motor_limits_n_m[i - 1]
-        spec.add_actuator(
-            name=names.motor(i),
-            target=names.hinge(i),
-            trntype=mujoco.mjtTrn.mjTRN_JOINT,
-            ctrlrange=[-lim, lim],
-            ctrllimited=True,
-        ).info = f"exoskeleton.builder: control moment M{i} ([exo12] Eq. 39)"
+        spec_utils.add_joint_motor(
+            spec,
+            names.motor(i),
+            names.hinge(i),
+            -lim,
+            lim,
+            f"exoskeleton.builder: control moment M{i} ([exo12] Eq. 39)",
+        )
     return spec

@@ -18,21 +18,18 @@ gives the moments (and, deformable, the axial forces that would hold the lengths
 
 from __future__ import annotations
 
-from typing import Annotated
-
 import mujoco
 import numpy as np
-from pydantic import Field, Strict
 
 from biosim.core.inverse import JointTrajectoryMotion
-from biosim.core.schema import Bool, params_dataclass
+from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.exoskeleton import names
 from biosim.systems.exoskeleton.builder import build
 from biosim.systems.exoskeleton.params import ExoParams
 from biosim.systems.exoskeleton.reference import GridReference, StepReference
 
 #: Stride period of the gait table (s): 0.5-3 s covers running to very slow walking.
-Period = Annotated[float, Strict(), Field(ge=0.5, le=3.0)]
+Period = bounded(0.5, 3.0)
 
 
 @params_dataclass
@@ -45,8 +42,8 @@ class TrackingConfig:
         period_s: stride period of the gait table (cadence).
     """
 
-    kp_n_m_per_rad: Annotated[float, Strict(), Field(ge=0.0, le=1e5)] = 300.0
-    kd_n_m_s_per_rad: Annotated[float, Strict(), Field(ge=0.0, le=1e4)] = 30.0
+    kp_n_m_per_rad: bounded(0.0, 1e5) = 300.0
+    kd_n_m_s_per_rad: bounded(0.0, 1e4) = 30.0
     feedforward: Bool = True
     period_s: Period = 1.05
 

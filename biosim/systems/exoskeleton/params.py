@@ -27,11 +27,11 @@ from pydantic import Field, Strict
 
 from biosim.common.anthropometry import load_table, scale_to_subject
 from biosim.core.randomize import PerturbationScale
-from biosim.core.schema import Bool, params_dataclass
+from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.exoskeleton import names
 
 #: An initial hinge offset (deg): at most a full turn either way.
-Offset = Annotated[float, Strict(), Field(ge=-360.0, le=360.0)]
+Offset = bounded(-360.0, 360.0)
 Length = Annotated[float, Strict(), Field(gt=0.05, le=1.0, allow_inf_nan=False)]
 Stiffness = Annotated[float, Strict(), Field(gt=1.0, le=1e9, allow_inf_nan=False)]
 Torque = Annotated[float, Strict(), Field(gt=0.0, le=5000.0, allow_inf_nan=False)]
@@ -109,8 +109,8 @@ class ExoParams:
             the toe->ankle link and the sole (choice; de Leva's foot is heel to toe).
     """
 
-    subject_mass_kg: Annotated[float, Strict(), Field(ge=30.0, le=150.0)] = 70.0
-    subject_height_m: Annotated[float, Strict(), Field(ge=1.4, le=2.1)] = 1.75
+    subject_mass_kg: bounded(30.0, 150.0) = 70.0
+    subject_height_m: bounded(1.4, 2.1) = 1.75
     rest_lengths_m: Twelve = _L0_TABLE2  # type: ignore[assignment]
     # Calibrated by scripts/exo_calibrate.py (fixed point from F_i / dl_i,max:
     # 42300, 43200, 22900, 3010, 855, 523, 12000, 425, 213, 348, 333, 12000 N/m).
@@ -118,9 +118,9 @@ class ExoParams:
         16020.7, 92981.2, 52623.6, 9758.1, 3501.6, 2037.8,
         28075.4, 1388.2, 436.0, 1275.7, 948.7, 28019.5,
     )  # fmt: skip
-    damping_ratio: Annotated[float, Strict(), Field(ge=0.0, le=2.0)] = 0.2
-    end_mass_kg: Annotated[float, Strict(), Field(ge=1e-3, le=1.0)] = 0.01
-    coupling_timeconst_s: Annotated[float, Strict(), Field(ge=1e-5, le=0.05)] = 5e-4
+    damping_ratio: bounded(0.0, 2.0) = 0.2
+    end_mass_kg: bounded(1e-3, 1.0) = 0.01
+    coupling_timeconst_s: bounded(1e-5, 0.05) = 5e-4
     coupling_dampratio: Annotated[float, Strict(), Field(gt=0.0, le=2.0)] = 1.0
     coupling_impedance: Annotated[float, Strict(), Field(ge=0.9, lt=1.0)] = 0.9999
     motor_limits_n_m: TwelveM = (
@@ -183,7 +183,7 @@ class ExoInitialState:
         Offset, Offset, Offset, Offset, Offset, Offset,
     ] = (0.0,) * 12  # fmt: skip
     lengths: Literal["equilibrium", "rest"] = "equilibrium"
-    length_change_m: Annotated[float, Strict(), Field(ge=-0.05, le=0.05)] = 0.0
+    length_change_m: bounded(-0.05, 0.05) = 0.0
     perturbation_scale: PerturbationScale = 0.0
 
     perturbation_sd: ClassVar[dict[str, float]] = {"hinge_offsets_deg": 0.5}

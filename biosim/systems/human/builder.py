@@ -220,22 +220,14 @@ def build(params: HumanParams, variant: str = "orthosis") -> mujoco.MjSpec:
     for s in names.SIDES:
         for j in names.orthosis_joints(s):
             lim = p.torque_limit(j)
-            spec.add_actuator(
-                name=names.motor(j),
-                target=j,
-                trntype=mujoco.mjtTrn.mjTRN_JOINT,
-                ctrlrange=[-lim, lim],
-                ctrllimited=True,
-            ).info = f"human.builder: orthosis motor at {j}"
+            spec_utils.add_joint_motor(
+                spec, names.motor(j), j, -lim, lim, f"human.builder: orthosis motor at {j}"
+            )
     for j in names.UPPER_BODY_JOINTS:
         lim = p.torque_limit(j)
-        spec.add_actuator(
-            name=names.servo(j),
-            target=j,
-            trntype=mujoco.mjtTrn.mjTRN_JOINT,
-            ctrlrange=[-lim, lim],
-            ctrllimited=True,
-        ).info = f"human.builder: upper-body servo at {j}"
+        spec_utils.add_joint_motor(
+            spec, names.servo(j), j, -lim, lim, f"human.builder: upper-body servo at {j}"
+        )
     if p.walk_aids:
         _walk_aids(spec, p)
     return spec

@@ -45,9 +45,9 @@ from biosim.systems.human.builder import WALK_AID_DOFS, contact_groups
 from biosim.systems.human.controllers import GAIT_COLUMNS, gait_table, upright_qpos
 from biosim.systems.human.params import HumanParams
 
-#: Balance kept: pelvis above this fraction of its standing height (the issue's 0.8).
+#: Balance kept: pelvis above this fraction of its standing height (acceptance choice: 0.8).
 FALL_HEIGHT_FRACTION = 0.8
-#: Gates of ``human_walk`` (the issue): consecutive steps and mean forward speed.
+#: Gates of ``human_walk`` (acceptance choices): consecutive steps and mean forward speed.
 MIN_STEPS = 10
 MIN_SPEED_M_S = 0.3
 #: A touchdown counts as a step after at least this long in swing (choice: a scuff of the
@@ -74,7 +74,8 @@ class AssistedWalkConfig:
         pelvis_kp_n_m_per_rad, pelvis_kd_n_m_s_per_rad: stance-hip pelvis pitch/roll hold.
         trunk_kp_n_m_per_rad, trunk_kd_n_m_s_per_rad: lumbar and neck servos.
         arm_kp_n_m_per_rad, arm_kd_n_m_s_per_rad: arm servos.
-        bws_fraction: share of body weight the harness carries (the issue's 30 %).
+        bws_fraction: share of body weight the harness carries (choice: 30 %, a typical
+            body-weight-support setting).
         stab_lateral_kp_n_per_m, stab_lateral_kd_n_s_per_m: stabiliser on pelvis y.
         stab_rot_kp_n_m_per_rad, stab_rot_kd_n_m_s_per_rad: stabiliser on roll/pitch/yaw.
     """
@@ -388,7 +389,7 @@ def _walk_checks(applies, kind: str, tag: str) -> tuple[PaperCheck, ...]:
     return (
         PaperCheck(
             name=f"{tag}_steps",
-            source="(choice, the issue) at least 10 consecutive steps before any fall",
+            source="(choice) at least 10 consecutive steps before any fall",
             description="alternating foot touchdowns before the first fall",
             unit="-",
             paper_value=float(MIN_STEPS),
@@ -401,7 +402,7 @@ def _walk_checks(applies, kind: str, tag: str) -> tuple[PaperCheck, ...]:
         ),
         PaperCheck(
             name=f"{tag}_mean_speed",
-            source="(choice, the issue) powered-exoskeleton speeds are 0.2-0.5 m/s",
+            source="(choice) powered-exoskeleton speeds are 0.2-0.5 m/s",
             description="pelvis forward displacement / time, from the start to the end or fall",
             unit="m/s",
             paper_value=MIN_SPEED_M_S,
@@ -414,7 +415,7 @@ def _walk_checks(applies, kind: str, tag: str) -> tuple[PaperCheck, ...]:
         ),
         PaperCheck(
             name=f"{tag}_pelvis_height",
-            source="(choice, the issue) balance kept: pelvis above 0.8 of standing height",
+            source="(choice) balance kept: pelvis above 0.8 of standing height",
             description="lowest pelvis height / standing pelvis height",
             unit="-",
             paper_value=FALL_HEIGHT_FRACTION,
@@ -427,7 +428,7 @@ def _walk_checks(applies, kind: str, tag: str) -> tuple[PaperCheck, ...]:
         ),
         PaperCheck(
             name=f"{tag}_only_feet_touch",
-            source="(choice, the issue) balance kept: no body but the feet touches the ground",
+            source="(choice) balance kept: no body but the feet touches the ground",
             description="largest ground normal force on the hands or any other segment",
             unit="N",
             paper_value=0.0,

@@ -113,11 +113,8 @@ def build(params: LinkParams, variant: str = "deformable") -> mujoco.MjSpec:
         direction=_DOWN,
     )
 
-    spec.add_actuator(
-        name=names.HINGE_MOTOR,
-        target=names.HINGE,
-        trntype=mujoco.mjtTrn.mjTRN_JOINT,
-        ctrlrange=[-p.max_hinge_torque_n_m, p.max_hinge_torque_n_m],
-        ctrllimited=True,
-    ).info = "link.builder: pole moment M"
+    lim = p.max_hinge_torque_n_m
+    spec_utils.add_joint_motor(
+        spec, names.HINGE_MOTOR, names.HINGE, -lim, lim, "link.builder: pole moment M"
+    )
     return spec

@@ -112,7 +112,7 @@ class QuadrupedParams:
     n_arc_capsules: PositiveInt = 18
     arc_capsule_radius_m: Length = 0.012
     friction: bounded(1e-4, 10.0) = 0.35
-    incline_rad: Annotated[float, Strict(), Field(ge=-0.5, le=0.5)] = 0.1
+    incline_rad: bounded(-0.5, 0.5) = 0.1
     leg_stiffness_n_per_m: Stiffness = 3600.0
     stiffness_law: Literal["consistent", "as_published"] = "consistent"
     consistent_law_c: Annotated[float, Strict(), Field(ge=0, lt=math.pi / (2 * PSI_RANGE_RAD))] = (
