@@ -70,6 +70,8 @@ class SystemEntry:
         default_controller: the one used when the config names none.
         sim_defaults: the system's default rates and integrator.
         camera: default video camera.
+        extra_views: cameras shown beside ``camera`` in the same video frame (side by side)
+            when the config sets no ``output.camera`` (e.g. a front view of a body).
         signals: ``signals(model, params, variant) -> {name: fn(model, data)}``; evaluated
             after the run on every recorded state (replayed through ``mj_forward``).
         metrics: ``metrics(run) -> dict`` of scalar results for ``metrics.json``.
@@ -106,6 +108,12 @@ class SystemEntry:
     contact_groups: Callable[[Any, str], ContactGroups] | None = None
     comparison_checks: tuple[ComparisonCheck, ...] = ()
     compare_signals: tuple[str, ...] = ()
+    extra_views: tuple[CameraConfig, ...] = ()
+
+    def video_views(self, override: CameraConfig | None) -> tuple[CameraConfig, ...]:
+        """The cameras of a run's video: the config's override alone, else the default
+        camera and the extra views."""
+        return (override,) if override is not None else (self.camera, *self.extra_views)
 
 
 # name -> "module:attribute"; import happens on first lookup.

@@ -257,7 +257,8 @@ def run_experiment(
     if want_video or cfg.output.camera is not None:
         from biosim.core.render import make_camera
 
-        make_camera(model, cfg.output.camera or entry.camera)  # a missing camera: exit 2 now
+        for cam in entry.video_views(cfg.output.camera):
+            make_camera(model, cam)  # a missing camera: exit 2 now
     data, controller, _ = prepare(cfg, model)
     prescribed = isinstance(controller, PrescribedMotion)
     check_resources(cfg, model, prescribed)
@@ -327,7 +328,7 @@ def _simulate_and_write(
         if want_video:
             from biosim.core.render import frame_indices, render_frames, write_video
 
-            cam = cfg.output.camera or entry.camera
+            cam = entry.video_views(cfg.output.camera)
             o = cfg.output
             if verbose:
                 n = len(frame_indices(arrays["time"], o.fps, o.playback_speed))

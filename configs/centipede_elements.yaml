@@ -7,7 +7,7 @@ controller:
   name: passive
 sim:
   duration_s: 2.0
-  timestep_s: 1.0e-4
+  timestep_s: 5.0e-4
   ctrl_dt_s: 1.0e-2
   integrator: implicitfast
 output:

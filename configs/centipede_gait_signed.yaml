@@ -11,7 +11,7 @@ controller:
   cycle_s: 2.0
 sim:
   duration_s: 6.0
-  timestep_s: 1.0e-4
+  timestep_s: 5.0e-4
   ctrl_dt_s: 1.0e-2
   integrator: implicitfast
 output:

@@ -12,7 +12,7 @@ controller:
   frequency_hz: 0.0625
 sim:
   duration_s: 16.0
-  timestep_s: 1.0e-4
+  timestep_s: 2.5e-3
   ctrl_dt_s: 1.0e-2
   integrator: implicitfast
 output:

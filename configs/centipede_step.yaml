@@ -10,7 +10,7 @@ controller:
   tension_b: 0.0
 sim:
   duration_s: 15.0
-  timestep_s: 1.0e-4
+  timestep_s: 1.0e-2
   ctrl_dt_s: 1.0e-2
   integrator: implicitfast
 output:

@@ -1,5 +1,5 @@
 # [child] Table I playback with inverse dynamics, age segment 7 y: the sagittal hip, knee and
-# ankle angles follow a periodic spline through every Table I value at its Perry phase midpoint
+# ankle angles follow a periodic PCHIP through every Table I value at its Perry phase midpoint
 # ([perry]), the right leg from IC at t = 0, the left (stance) leg half a cycle away; the left
 # foot is fixed (the paper's study). Two gait cycles (period: the age rule, README). The
 # sample period 0.25 ms divides every phase time, so the table points are checked on the

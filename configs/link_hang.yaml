@@ -8,5 +8,6 @@ controller:
   name: zero
 sim:
   duration_s: 3.0
+  timestep_s: 5.0e-4
 output:
   video: false

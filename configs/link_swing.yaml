@@ -9,7 +9,7 @@ controller:
   name: zero
 sim:
   duration_s: 5.0
-  timestep_s: 1.0e-4
+  timestep_s: 5.0e-4
   ctrl_dt_s: 1.0e-3
   integrator: RK4
 output:

@@ -19,7 +19,7 @@ controller:
 sim:
   duration_s: 10.0
   timestep_s: 1.0e-3
-  ctrl_dt_s: 1.0e-3
+  ctrl_dt_s: 2.0e-3  # README "Control period"
   integrator: implicitfast
 output:
   video: false

@@ -5,11 +5,19 @@ For every step the table gives the difference against the finest run (1/4 of the
 step) and whether every paper gate still passes:
 
 * joint angles: max |Δ| of the recorded hinge/slide coordinates over the whole run (the finer
-  run interpolated onto the coarser run's sample times), in the joint's units (rad, m);
+  run interpolated onto the coarser run's sample times), in the model's units (rad; m, the
+  centipede mm);
 * for contact-rich gaits (systems with contact groups, e.g. the quadruped) the trajectory is
   chaotic in the step size, so the scenario's own metrics are compared instead: the relative
   difference in % of each metric in ``--metrics`` (default: the system's distance and stride
-  metrics where it has them).
+  metrics where it has them);
+* for a prescribed-motion config (the controller imposes the motion, ``mj_inverse`` per
+  sample; ``sim.timestep_s`` is not used) the factors scale the sample period
+  ``sim.ctrl_dt_s`` instead, and the reported peak values (every metric named ``*peak*``
+  except peak times and phases, or ``--metrics``) are compared in %: the joint angles are
+  imposed, so only the sampling of the force peaks changes.
+
+``--metrics`` compares the named metrics in % for any config.
 
 ``sim.ctrl_dt_s`` must stay a whole multiple of the timestep: where a larger step exceeds the
 config's control period, the control period is raised with it and the table says so
@@ -40,9 +48,10 @@ import numpy as np  # noqa: E402
 
 from biosim.compare import flatten_metrics  # noqa: E402
 from biosim.config import load_config  # noqa: E402
+from biosim.core.inverse import PrescribedMotion  # noqa: E402
 from biosim.errors import BiosimError  # noqa: E402
 from biosim.registry import SYSTEMS  # noqa: E402
-from biosim.runner import run_experiment  # noqa: E402
+from biosim.runner import build_model, prepare, run_experiment  # noqa: E402
 
 DEFAULT_FACTORS = (0.25, 1.0, 2.0, 4.0, 8.0)
 #: Metrics compared for contact-rich gaits when the system has them (quadruped: distance, stride).
@@ -71,13 +80,38 @@ def _joint_columns(model: mujoco.MjModel) -> list[tuple[str, int]]:
     return out
 
 
-def run_at(path: str, factor: float, base_dt: float, base_ctrl: float, extra: list[str]) -> dict:
-    dt = base_dt * factor
-    # ctrl_dt: the config's, unless the step outgrows it (then a whole multiple of the step).
-    ratio = base_ctrl / dt
-    n_sub = max(1, round(ratio)) if abs(ratio - round(ratio)) <= 1e-6 * ratio else math.ceil(ratio)
-    ctrl = dt * n_sub
-    raised = not math.isclose(ctrl, base_ctrl, rel_tol=1e-9)
+def _whole(ratio: float) -> int:
+    """``ratio`` rounded to a whole number >= 1 if it is one (to 1e-6), else rounded up."""
+    near = round(ratio)
+    return max(1, near) if abs(ratio - near) <= 1e-6 * ratio else math.ceil(ratio)
+
+
+def is_prescribed(cfg) -> bool:
+    """Whether ``cfg``'s controller imposes the motion (a prescribed-motion run)."""
+    _, model = build_model(cfg)
+    _, controller, _ = prepare(cfg, model)
+    return isinstance(controller, PrescribedMotion)
+
+
+def run_at(
+    path: str,
+    factor: float,
+    base_dt: float,
+    base_ctrl: float,
+    extra: list[str],
+    prescribed: bool = False,
+) -> dict:
+    if prescribed:
+        # The sample period is what a prescribed motion resolves; the (unused) timestep stays
+        # the config's where it divides the period, else the largest step below it that does.
+        ctrl = base_ctrl * factor
+        dt = ctrl / _whole(ctrl / base_dt)
+        raised = False
+    else:
+        dt = base_dt * factor
+        # ctrl_dt: the config's, unless the step outgrows it (then a whole multiple of the step).
+        ctrl = dt * _whole(base_ctrl / dt)
+        raised = not math.isclose(ctrl, base_ctrl, rel_tol=1e-9)
     sets = [*extra, f"sim.timestep_s={dt!r}", f"sim.ctrl_dt_s={ctrl!r}"]
     row: dict = {"factor": factor, "timestep_s": dt, "ctrl_dt_s": ctrl, "ctrl_dt_raised": raised}
     try:
@@ -152,33 +186,41 @@ def main(argv: list[str] | None = None) -> int:
         extra.append(f"sim.duration_s={args.max_duration!r}")
     factors = sorted(float(f) for f in args.factors.split(","))
     entry = SYSTEMS[cfg.system]
+    prescribed = is_prescribed(load_config(args.config, extra))
     contact_rich = entry.contact_groups is not None
     rows = []
     for f in factors:
-        rows.append(run_at(args.config, f, cfg.sim.timestep_s, cfg.sim.ctrl_dt_s, extra))
+        rows.append(
+            run_at(args.config, f, cfg.sim.timestep_s, cfg.sim.ctrl_dt_s, extra, prescribed)
+        )
         print(f"  ran x{f:g}: {rows[-1]['status']}", file=sys.stderr)
     fine = rows[0]
     if fine["status"] != "ok":
         print(f"convergence: the finest run is {fine['status']}", file=sys.stderr)
-    keys = (
-        args.metrics.split(",")
-        if args.metrics
-        else [k for k in GAIT_METRICS if k in fine.get("metrics", {})]
-    )
+    fine_metrics = fine.get("metrics", {})
+    if args.metrics:
+        keys = args.metrics.split(",")
+    elif prescribed:
+        # the peak values themselves, not when they occur
+        keys = [k for k in fine_metrics if "peak" in k and not k.endswith(("_time_s", "_percent"))]
+    else:
+        keys = [k for k in GAIT_METRICS if k in fine_metrics] if contact_rich else []
+    compare_metrics = bool(keys)
     for r in rows:
         if r["status"] == "invalid" or fine["status"] == "invalid":
             continue
         r["max_abs_joint_diff"], r["worst_joint"] = angle_difference(fine, r)
-        if contact_rich:
+        if compare_metrics:
             r["metric_diff_pct"] = metric_difference(fine, r, keys)
 
     name = Path(args.config).name
+    what = "sample period (prescribed motion)" if prescribed else "step"
     print(
         f"{name}: {cfg.system} ({cfg.variant}), {cfg.sim.integrator}, "
-        f"reference = x{factors[0]:g} step"
+        f"reference = x{factors[0]:g} {what}"
     )
     head = f"{'step (s)':>10} {'ctrl_dt (s)':>12} {'status':>9} {'max|Δq|':>10} "
-    if contact_rich:
+    if compare_metrics:
         head += " ".join(f"{'Δ' + k[:14] + ' %':>18}" for k in keys) + " "
     head += f"{'gates':>6} {'x realtime':>10}"
     print(head)
@@ -190,7 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         ctrl = f"{r['ctrl_dt_s']:.3g}" + ("*" if r["ctrl_dt_raised"] else "")
         line = f"{r['timestep_s']:>10.3g} {ctrl:>12} {r['status']:>9} "
         line += f"{r['max_abs_joint_diff']:>10.3g} "
-        if contact_rich:
+        if compare_metrics:
             for k in keys:
                 v = r["metric_diff_pct"][k]
                 line += f"{('-' if v is None else f'{v:+.2f}'):>18} "
@@ -204,7 +246,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         clean = [{k: v for k, v in r.items() if not k.startswith("_")} for r in rows]
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"config": args.config, "rows": clean}, indent=2) + "\n")
+        doc = {"config": args.config, "prescribed": prescribed, "metrics": keys, "rows": clean}
+        args.json.write_text(json.dumps(doc, indent=2) + "\n")
     return 0
 
 

@@ -200,7 +200,7 @@ def test_physics_steps_and_recorded_memory_are_capped_up_front(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # 1e5 s at 1e-4 s: 1e9 physics steps > 5e8.
-    code = _run(tmp_path / "out", "--set", "sim.duration_s=1e5")
+    code = _run(tmp_path / "out", "--set", "sim.duration_s=1e5", "sim.timestep_s=1e-4")
     _one_line_exit_2(code, capsys.readouterr().err, "'sim.duration_s'", "5e+08", "1e+09")
 
     # 4e8 steps (allowed) but 4e8 samples of the link's state: ~33 GiB > 2 GiB. Rejected

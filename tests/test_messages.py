@@ -32,7 +32,7 @@ from biosim.registry import SYSTEMS
         ("output.camera.lookat=[1,2]", "a list of 3 items"),
         ("output.camera.lookat=[1,2,3,4]", "a list of 3 items"),
         # __post_init__ rules lose their "must be": "expected a whole multiple of ...".
-        ("sim.ctrl_dt_s=0.00015", "a whole multiple of sim.timestep_s=0.0001"),
+        ("sim.ctrl_dt_s=0.00015", "a whole multiple of sim.timestep_s=0.0005"),
         ("sim.duration_s=1e-5", "at least sim.ctrl_dt_s=0.001"),
     ],
 )

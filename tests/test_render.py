@@ -47,6 +47,32 @@ def test_two_workers_give_the_same_pixels(clip: tuple) -> None:
     assert np.array_equal(single, _frames(clip, workers=2))
 
 
+def test_views_side_by_side_are_each_camera_alone(clip: tuple) -> None:
+    # Two cameras: each half of the frame is that camera's own render at the view width,
+    # in one process and in two workers alike.
+    import dataclasses
+
+    model, arrays, cam = clip
+    other = dataclasses.replace(cam, azimuth_deg=cam.azimuth_deg + 90.0)
+    w = render.view_width(W, 2)
+    assert w == W // 2 and w % 2 == 0
+    both = np.stack(list(render.render_frames(model, arrays, (cam, other), W, H, FPS, workers=1)))
+    assert both.shape == (31, H, 2 * w, 3)
+    for k, c in enumerate((cam, other)):
+        alone = np.stack(list(render.render_frames(model, arrays, c, w, H, FPS, workers=1)))
+        assert np.array_equal(both[:, :, k * w : (k + 1) * w], alone)
+    assert not np.array_equal(both[:, :, :w], both[:, :, w:])  # two different views
+    parallel = render.render_frames(model, arrays, (cam, other), W, H, FPS, workers=2)
+    assert np.array_equal(both, np.stack(list(parallel)))
+
+
+def test_human_video_has_a_side_and_a_front_view() -> None:
+    entry = SYSTEMS["human"]
+    views = entry.video_views(None)
+    assert [v.azimuth_deg for v in views] == [90.0, 180.0]  # from the right, from the front
+    assert entry.video_views(views[1]) == (views[1],)  # an output.camera override: alone
+
+
 def test_workers_get_scene_options(clip: tuple) -> None:
     opt = mujoco.MjvOption()
     opt.frame = mujoco.mjtFrame.mjFRAME_BODY

@@ -3,15 +3,24 @@
 Papers give gait as a table of joint angles at named events of the cycle (initial contact,
 loading response, mid-stance, ...), each at a percent of the cycle. A controller needs
 q(t), qd(t) and qdd(t) at every control step, so a :class:`GaitTrajectory` fits a periodic
-cubic spline through the table:
+piecewise cubic through the table. Two interpolants (``interpolant=``):
 
-* it passes *exactly* through every tabulated point (an interpolant, not a least-squares
-  fit: the table is the paper's data and the check tables compare against it);
-* it is C2 across the cycle seam (``bc_type="periodic"``), so a walking controller sees no
-  velocity or acceleration jump at each new stride; the third derivative may jump at the
-  knots, as for any cubic spline;
-* it is evaluated in seconds for a given cycle period, with an optional phase shift for the
-  other leg (:func:`other_leg`).
+* ``"spline"`` (default): the periodic cubic spline (``bc_type="periodic"``). C2 everywhere,
+  across the cycle seam too, so a walking controller sees no velocity or acceleration jump
+  at each new stride; the third derivative may jump at the knots. It may overshoot the table
+  between knots (a peak of the curve above the largest tabulated value).
+* ``"pchip"``: the periodic shape-preserving piecewise-cubic Hermite interpolant (PCHIP,
+  Fritsch-Carlson monotone slopes computed on the periodically wrapped data). Each piece is
+  monotone between its two knots, and a knot that is a local extremum of the data gets zero
+  slope, so the curve never leaves the table's values between knots: its range over a cycle
+  is exactly the table's max - min. It is only C1: value and velocity are continuous (seam
+  included), the acceleration is piecewise linear and jumps at the knots.
+
+Both pass *exactly* through every tabulated point (interpolants, not least-squares fits: the
+table is the paper's data and the check tables compare against it), and both are evaluated in
+seconds for a given cycle period, with an optional phase shift for the other leg
+(:func:`other_leg`). Velocity and acceleration are the analytic derivatives of the same
+piecewise cubic.
 
 Units: tables hold degrees (as papers print them); trajectories return degrees from
 :meth:`GaitTrajectory.angles_deg` and radians (rad, rad/s, rad/s^2) from everything else,
@@ -29,13 +38,15 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicHermiteSpline, CubicSpline, PchipInterpolator, PPoly
 
-__all__ = ["GaitTable", "GaitTrajectory", "other_leg"]
+__all__ = ["INTERPOLANTS", "GaitTable", "GaitTrajectory", "other_leg"]
 
 CYCLE_PERCENT = 100.0
 MIN_PHASES = 3  # a periodic cubic through fewer points is a line or a constant, not a gait
 _HEADER = ("phase", "percent")
+#: The interpolants of :class:`GaitTrajectory` (module docstring).
+INTERPOLANTS = ("spline", "pchip")
 
 
 def _read_only(a: ArrayLike) -> np.ndarray:
@@ -259,7 +270,8 @@ def _number(where: str, line_no: int, column: str, text: str) -> float:
 class GaitTrajectory:
     """Smooth periodic joint trajectory through every point of a :class:`GaitTable`.
 
-    A periodic cubic spline in the cycle fraction s in [s0, s0 + 1), s0 = first phase time /
+    A periodic piecewise cubic (``interpolant``: the C2 cubic spline or the C1 shape-preserving
+    PCHIP, module docstring) in the cycle fraction s in [s0, s0 + 1), s0 = first phase time /
     100, over the table's knots with the first point repeated one cycle later. Time maps to
     the fraction as ``s = t / period_s + phase_shift`` (mod 1), so
 
@@ -270,7 +282,9 @@ class GaitTrajectory:
     (shift 0.5) ahead and behind are the same thing.
 
     Time derivatives carry the chain-rule factor ds/dt = 1 / period_s, so the velocity
-    scales as 1/period and the acceleration as 1/period^2 when the cadence changes.
+    scales as 1/period and the acceleration as 1/period^2 when the cadence changes. With
+    ``"pchip"`` the acceleration jumps at the knots; at a knot time it is one of its two
+    one-sided limits (which one depends on the rounding of the time's phase).
 
     Every evaluation method takes a scalar or an array of times in seconds (any real t,
     negative or many cycles on) and returns an array of shape ``t.shape + (n_joints,)``:
@@ -282,27 +296,45 @@ class GaitTrajectory:
         period_s: cycle (stride) period in seconds, > 0. Cadence in steps/min is
             ``120 / period_s`` (two steps per stride).
         phase_shift: fraction of a cycle; stored modulo 1 (0.5 for the other leg).
+        interpolant: ``"spline"`` (default, periodic C2 cubic spline) or ``"pchip"``
+            (periodic C1 shape-preserving cubic Hermite: no overshoot between the knots).
 
     Raises:
-        ValueError: ``period_s`` not finite and > 0, or ``phase_shift`` not finite.
+        ValueError: ``period_s`` not finite and > 0, ``phase_shift`` not finite, or an
+            unknown ``interpolant``.
     """
 
-    def __init__(self, table: GaitTable, period_s: float, phase_shift: float = 0.0) -> None:
+    def __init__(
+        self,
+        table: GaitTable,
+        period_s: float,
+        phase_shift: float = 0.0,
+        interpolant: str = "spline",
+    ) -> None:
         period_s = float(period_s)
         phase_shift = float(phase_shift)
         if not (math.isfinite(period_s) and period_s > 0.0):
             raise ValueError(f"GaitTrajectory: period_s must be finite and > 0, got {period_s!r}")
         if not math.isfinite(phase_shift):
             raise ValueError(f"GaitTrajectory: phase_shift must be finite, got {phase_shift!r}")
+        if interpolant not in INTERPOLANTS:
+            raise ValueError(
+                f"GaitTrajectory: interpolant must be one of {INTERPOLANTS}, got {interpolant!r}"
+            )
         self._table = table
         self._period_s = period_s
         self._phase_shift = phase_shift % 1.0
-        # Knots in cycle fraction; repeating the first point one cycle on closes the loop, and
-        # bc_type="periodic" makes the first and second derivatives match across it.
+        self._interpolant = interpolant
+        # Knots in cycle fraction; repeating the first point one cycle on closes the loop.
         s = np.append(table.percent, table.percent[0] + CYCLE_PERCENT) / CYCLE_PERCENT
         y = np.vstack([table.angles_deg, table.angles_deg[:1]])
         self._s0 = float(s[0])
-        self._spline = CubicSpline(s, y, axis=0, bc_type="periodic")
+        self._spline: PPoly
+        if interpolant == "spline":
+            # bc_type="periodic" makes the first and second derivatives match across the seam.
+            self._spline = CubicSpline(s, y, axis=0, bc_type="periodic")
+        else:
+            self._spline = CubicHermiteSpline(s, y, _periodic_pchip_slopes(s, y), axis=0)
 
     @property
     def table(self) -> GaitTable:
@@ -324,13 +356,21 @@ class GaitTrajectory:
         """Joint names, the column order of every output."""
         return self._table.joints
 
+    @property
+    def interpolant(self) -> str:
+        """``"spline"`` or ``"pchip"`` (module docstring)."""
+        return self._interpolant
+
     def with_period(self, period_s: float) -> GaitTrajectory:
-        """The same gait at another cycle period (cadence), same phase shift."""
-        return GaitTrajectory(self._table, period_s, self._phase_shift)
+        """The same gait at another cycle period (cadence), same phase shift and interpolant."""
+        return GaitTrajectory(self._table, period_s, self._phase_shift, self._interpolant)
 
     def shifted(self, fraction: float) -> GaitTrajectory:
-        """This trajectory shifted by a further ``fraction`` of a cycle (same sign rule)."""
-        return GaitTrajectory(self._table, self._period_s, self._phase_shift + fraction)
+        """This trajectory shifted by a further ``fraction`` of a cycle (same sign rule), same
+        interpolant."""
+        return GaitTrajectory(
+            self._table, self._period_s, self._phase_shift + fraction, self._interpolant
+        )
 
     def _fraction(self, t: ArrayLike) -> np.ndarray:
         t = np.asarray(t, dtype=float)
@@ -381,7 +421,7 @@ class GaitTrajectory:
         return np.deg2rad(self.angles_deg(t))
 
     def velocity_rad_s(self, t: ArrayLike) -> np.ndarray:
-        """Joint velocities qd = dq/dt in rad/s (spline slope times 1 / period_s).
+        """Joint velocities qd = dq/dt in rad/s (the cubic's slope times 1 / period_s).
 
         Args:
             t: time(s) in seconds, scalar or shape (n,).
@@ -392,7 +432,8 @@ class GaitTrajectory:
         return np.deg2rad(self._spline(self._fraction(t), 1)) / self._period_s
 
     def acceleration_rad_s2(self, t: ArrayLike) -> np.ndarray:
-        """Joint accelerations qdd = d2q/dt2 in rad/s^2 (spline curvature / period_s^2).
+        """Joint accelerations qdd = d2q/dt2 in rad/s^2 (the cubic's curvature / period_s^2;
+        piecewise linear in t with ``"pchip"``, jumping at the knots).
 
         Args:
             t: time(s) in seconds, scalar or shape (n,).
@@ -422,8 +463,27 @@ class GaitTrajectory:
     def __repr__(self) -> str:
         return (
             f"GaitTrajectory(table={self._table.name!r}, period_s={self._period_s!r}, "
-            f"phase_shift={self._phase_shift!r})"
+            f"phase_shift={self._phase_shift!r}, interpolant={self._interpolant!r})"
         )
+
+
+def _periodic_pchip_slopes(s: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """PCHIP slopes dy/ds at the closed knots ``s`` (s[-1] = s[0] + 1, y[-1] = y[0]).
+
+    scipy's PCHIP slope at a knot depends only on the knot's two neighbours; its end-point
+    rule is one-sided. Padding the closed data with the wrapped neighbours (the point before
+    the last one, one cycle earlier, and the second point, one cycle later) makes every
+    knot, the seam included, an interior knot with its periodic neighbours. The slope at
+    s[-1] is set to the one at s[0], so the Hermite cubic is C1 across the seam.
+    """
+    s_pad = np.concatenate([[s[-2] - 1.0], s, [s[1] + 1.0]])
+    y_pad = np.vstack([y[-2:-1], y, y[1:2]])
+    pchip = PchipInterpolator(s_pad, y_pad, axis=0)
+    # PPoly coefficients c[k, i]: of (s - s_i)^(3 - k) on piece i; c[2, i] is the slope at
+    # the piece's left knot. Pieces 1 .. n of the padded data start at s[0] .. s[-1].
+    slopes = np.array(pchip.c[2, 1 : s.size + 1])
+    slopes[-1] = slopes[0]
+    return slopes
 
 
 def other_leg(traj: GaitTrajectory) -> GaitTrajectory:

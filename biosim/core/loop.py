@@ -108,7 +108,7 @@ def simulate(
     n_sub = sim.n_substeps
     n_ctrl = sim.n_control_steps
     telemetry = controller.telemetry if isinstance(controller, HasTelemetry) else None
-    warnings = data.warning  # the struct list; .number re-reads the live counters
+    warn_counts = data.warning.number  # a live view of MuJoCo's warning counters
     ctrl_view = data.ctrl
     chunk = max(1, n_ctrl // 200)
     bar = tqdm(
@@ -131,7 +131,7 @@ def simulate(
             mujoco.mj_step(model, data, n_sub)
             # MuJoCo itself checks ctrl, qpos, qvel and qacc for NaN/Inf/huge values on every
             # step (mjWARN_BADCTRL/BADQPOS/BADQVEL/BADQACC), so its counters are the guard.
-            if warnings.number.any():
+            if np.count_nonzero(warn_counts):
                 diverged = _diverged(recorder, data, describe_warnings(model, data))
                 break
             if (i + 1) % chunk == 0:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import os
 import sys
 import traceback
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -138,14 +138,26 @@ def _options_from_state(state: dict | None) -> mujoco.MjvOption | None:
     return opt
 
 
+def view_width(width: int, n_views: int) -> int:
+    """Width (pixels, even) of each of ``n_views`` views placed side by side in a frame
+    ``width`` wide; the frame is ``n_views * view_width`` wide (at most ``width``)."""
+    return max(2, (width // n_views) // 2 * 2)
+
+
+def _as_views(cam: CameraConfig | Sequence[CameraConfig]) -> tuple[CameraConfig, ...]:
+    return (cam,) if isinstance(cam, CameraConfig) else tuple(cam)
+
+
 class _FrameRenderer:
-    """One renderer, camera and ``MjData``: the single process's and each worker's."""
+    """One renderer, its cameras and ``MjData``: the single process's and each worker's.
+
+    Several cameras are views of the same state placed side by side in one frame."""
 
     def __init__(
         self,
         model: mujoco.MjModel,
         arrays: Mapping[str, np.ndarray],
-        cam: CameraConfig,
+        cam: CameraConfig | Sequence[CameraConfig],
         width: int,
         height: int,
         shadows: bool,
@@ -154,14 +166,19 @@ class _FrameRenderer:
         self.model, self.arrays = model, arrays
         self.shadows, self.scene_option = shadows, scene_option
         self.data = mujoco.MjData(model)
-        self.camera = make_camera(model, cam)
-        self.renderer = mujoco.Renderer(model, height=height, width=width)
+        views = _as_views(cam)
+        self.cameras = [make_camera(model, c) for c in views]
+        w = width if len(views) == 1 else view_width(width, len(views))
+        self.renderer = mujoco.Renderer(model, height=height, width=w)
 
     def frame(self, index: int) -> np.ndarray:
         replay(self.model, self.arrays, index, self.data)
-        self.renderer.update_scene(self.data, camera=self.camera, scene_option=self.scene_option)
-        self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
-        return self.renderer.render().copy()
+        out = []
+        for camera in self.cameras:
+            self.renderer.update_scene(self.data, camera=camera, scene_option=self.scene_option)
+            self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = self.shadows
+            out.append(self.renderer.render().copy())
+        return out[0] if len(out) == 1 else np.concatenate(out, axis=1)
 
     def close(self) -> None:
         self.renderer.close()
@@ -276,7 +293,7 @@ def _parallel_frames(
 def render_frames(
     model: mujoco.MjModel,
     arrays: Mapping[str, np.ndarray],
-    cam: CameraConfig,
+    cam: CameraConfig | Sequence[CameraConfig],
     width: int,
     height: int,
     fps: int,
@@ -288,6 +305,9 @@ def render_frames(
 ) -> Iterator[np.ndarray]:
     """Yield RGB frames ``(height, width, 3)`` uint8 of the recording at ``fps``.
 
+    ``cam`` is one camera or several views placed side by side, each
+    :func:`view_width` wide (a side and a front view of a body in one video).
+
     ``progress`` shows a tqdm bar of the frames on stderr (as the physics loop's), counting
     the frames of every worker. ``workers``: render processes (:func:`render_workers`;
     ``None``/0 automatic, 1 in this process); the frames are the same either way.
@@ -295,7 +315,8 @@ def render_frames(
     # The offscreen buffer is a visual setting: enlarging it changes no physics.
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
-    make_camera(model, cam)  # a missing camera or body: ConfigError here, not in a worker
+    for c in _as_views(cam):
+        make_camera(model, c)  # a missing camera or body: ConfigError here, not in a worker
     indices = frame_indices(arrays["time"], fps, playback_speed)
     n_workers = render_workers(len(indices), workers)
     bar = tqdm(

@@ -100,10 +100,10 @@
 
   <actuator>
     <general name="c_leg_stiffness_back" joint="c_leg_chord_back" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -7200"/>
-    <general name="hip_back_motor" joint="hip_back" ctrlrange="-80 80" ctrllimited="true" gear="2"/>
-    <general name="knee_back_motor" joint="knee_back" ctrlrange="-100 100" ctrllimited="true" gear="2"/>
+    <general name="hip_back_motor" joint="hip_back" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" gear="2" biastype="affine" gainprm="80" biasprm="0 0 -1"/>
+    <general name="knee_back_motor" joint="knee_back" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" gear="2" biastype="affine" gainprm="100" biasprm="0 0 -1.25"/>
     <general name="c_leg_stiffness_front" joint="c_leg_chord_front" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -7200"/>
-    <general name="hip_front_motor" joint="hip_front" ctrlrange="-80 80" ctrllimited="true" gear="2"/>
-    <general name="knee_front_motor" joint="knee_front" ctrlrange="-100 100" ctrllimited="true" gear="2"/>
+    <general name="hip_front_motor" joint="hip_front" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" gear="2" biastype="affine" gainprm="80" biasprm="0 0 -1"/>
+    <general name="knee_front_motor" joint="knee_front" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" gear="2" biastype="affine" gainprm="100" biasprm="0 0 -1.25"/>
   </actuator>
 </mujoco>

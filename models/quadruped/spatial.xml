@@ -168,16 +168,16 @@
 
   <actuator>
     <general name="c_leg_stiffness_hl" joint="c_leg_chord_hl" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -3600"/>
-    <general name="hip_hl_motor" joint="hip_hl" ctrlrange="-80 80" ctrllimited="true"/>
-    <general name="knee_hl_motor" joint="knee_hl" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="hip_hl_motor" joint="hip_hl" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" biastype="affine" gainprm="80" biasprm="0 0 -2"/>
+    <general name="knee_hl_motor" joint="knee_hl" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" biastype="affine" gainprm="100" biasprm="0 0 -2.5"/>
     <general name="c_leg_stiffness_hr" joint="c_leg_chord_hr" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -3600"/>
-    <general name="hip_hr_motor" joint="hip_hr" ctrlrange="-80 80" ctrllimited="true"/>
-    <general name="knee_hr_motor" joint="knee_hr" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="hip_hr_motor" joint="hip_hr" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" biastype="affine" gainprm="80" biasprm="0 0 -2"/>
+    <general name="knee_hr_motor" joint="knee_hr" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" biastype="affine" gainprm="100" biasprm="0 0 -2.5"/>
     <general name="c_leg_stiffness_fl" joint="c_leg_chord_fl" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -3600"/>
-    <general name="hip_fl_motor" joint="hip_fl" ctrlrange="-80 80" ctrllimited="true"/>
-    <general name="knee_fl_motor" joint="knee_fl" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="hip_fl_motor" joint="hip_fl" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" biastype="affine" gainprm="80" biasprm="0 0 -2"/>
+    <general name="knee_fl_motor" joint="knee_fl" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" biastype="affine" gainprm="100" biasprm="0 0 -2.5"/>
     <general name="c_leg_stiffness_fr" joint="c_leg_chord_fr" ctrlrange="0 2" ctrllimited="true" gaintype="affine" gainprm="0 -3600"/>
-    <general name="hip_fr_motor" joint="hip_fr" ctrlrange="-80 80" ctrllimited="true"/>
-    <general name="knee_fr_motor" joint="knee_fr" ctrlrange="-100 100" ctrllimited="true"/>
+    <general name="hip_fr_motor" joint="hip_fr" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-80 80" biastype="affine" gainprm="80" biasprm="0 0 -2"/>
+    <general name="knee_fr_motor" joint="knee_fr" ctrlrange="-1 1" ctrllimited="true" forcelimited="true" forcerange="-100 100" biastype="affine" gainprm="100" biasprm="0 0 -2.5"/>
   </actuator>
 </mujoco>

@@ -1,4 +1,4 @@
-"""Gait tables and periodic spline trajectories (biosim.common.gait).
+"""Gait tables and periodic spline / PCHIP trajectories (biosim.common.gait).
 
 Every expected value here comes from the literal table below, from finite differences of the
 angle function, or from an identity of periodic functions, never from the method under test.
@@ -10,7 +10,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from biosim.common.gait import GaitTable, GaitTrajectory, other_leg
 
@@ -371,3 +371,158 @@ def test_non_finite_time_is_an_error(table: GaitTable) -> None:
         traj.evaluate([0.1, float("nan")])
     with pytest.raises(ValueError, match="finite"):
         traj.phase_at(float("inf"))
+
+
+# --- the periodic PCHIP interpolant --------------------------------------------------------
+
+
+def _dense(traj: GaitTrajectory, n: int = 20001) -> np.ndarray:
+    """Times over one cycle: a dense grid plus every knot time (where the extremes sit)."""
+    t = np.linspace(0.0, traj.period_s, n)
+    return np.sort(np.concatenate([t, _knot_times(traj, 0), _knot_times(traj, 1)]))
+
+
+def test_default_interpolant_is_the_periodic_c2_spline(table: GaitTable) -> None:
+    # The default stays the periodic cubic spline (other systems depend on it unchanged):
+    # built here from the literal data, independently of the class.
+    T = 0.9
+    s = np.append(PERCENT, 100.0) / 100.0
+    ref = CubicSpline(s, np.vstack([ANGLES, ANGLES[:1]]), axis=0, bc_type="periodic")
+    traj = GaitTrajectory(table, T)
+    assert traj.interpolant == "spline"
+    t = np.linspace(-T, 2 * T, 301)
+    u = np.mod(t / T, 1.0)
+    np.testing.assert_allclose(traj.angles_deg(t), ref(u), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(traj.acceleration_rad_s2(t), np.deg2rad(ref(u, 2)) / T**2,
+                               rtol=1e-10, atol=1e-8)  # fmt: skip
+
+
+@pytest.mark.parametrize("period", PERIODS)
+@pytest.mark.parametrize("shift", [0.0, 0.5, 0.3])
+def test_pchip_passes_through_every_tabulated_point(table, period, shift) -> None:
+    traj = GaitTrajectory(table, period, phase_shift=shift, interpolant="pchip")
+    for cycles in (0, 1, 4, -2):
+        t = _knot_times(traj, cycles)
+        np.testing.assert_allclose(traj.angles_deg(t), ANGLES, rtol=0, atol=EXACT_DEG)
+        for k, tk in enumerate(t):
+            np.testing.assert_allclose(traj.angles_deg(tk), ANGLES[k], rtol=0, atol=EXACT_DEG)
+
+
+def test_pchip_never_overshoots_where_the_spline_does(table: GaitTable) -> None:
+    T = 1.0
+    spline = GaitTrajectory(table, T)
+    pchip = GaitTrajectory(table, T, interpolant="pchip")
+    table_range = ANGLES.max(axis=0) - ANGLES.min(axis=0)
+    t = _dense(pchip)
+    # control: on this table the spline's knee leaves the table's range (below 3 deg)
+    a = spline.angles_deg(t)
+    assert (a.max(axis=0) - a.min(axis=0))[1] > table_range[1] + 1.0
+    a = pchip.angles_deg(t)
+    np.testing.assert_allclose(a.max(axis=0) - a.min(axis=0), table_range, rtol=0, atol=1e-9)
+    assert np.all(a <= ANGLES.max(axis=0) + 1e-9) and np.all(a >= ANGLES.min(axis=0) - 1e-9)
+    # shape preserving: between two knots the curve stays between their two values
+    # (the last piece runs from TSw to IC one cycle later)
+    knot_t = np.append(_knot_times(pchip, 0), T)
+    knot_y = np.vstack([ANGLES, ANGLES[:1]])
+    for i in range(PERCENT.size):
+        seg = pchip.angles_deg(np.linspace(knot_t[i], knot_t[i + 1], 501))
+        lo = np.minimum(knot_y[i], knot_y[i + 1]) - 1e-9
+        hi = np.maximum(knot_y[i], knot_y[i + 1]) + 1e-9
+        assert np.all((seg >= lo) & (seg <= hi)), i
+
+
+def test_pchip_matches_scipy_pchip_on_three_unrolled_cycles(table: GaitTable) -> None:
+    # Independent construction of the periodic slopes: scipy's (non-periodic) PCHIP through
+    # the table repeated over cycles -1, 0, 1; in the middle cycle every knot has its
+    # periodic neighbours, so the two curves coincide there.
+    T = 1.0
+    s = np.concatenate([PERCENT / 100.0 + k for k in (-1, 0, 1)])
+    ref = PchipInterpolator(s, np.vstack([ANGLES] * 3), axis=0)
+    traj = GaitTrajectory(table, T, interpolant="pchip")
+    t = np.linspace(0.0, T, 997, endpoint=False)
+    np.testing.assert_allclose(traj.angles_deg(t), ref(t), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(traj.velocity_rad_s(t), np.deg2rad(ref(t, 1)), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("period", PERIODS)
+def test_pchip_value_and_velocity_continuous_across_the_seam(table, period) -> None:
+    traj = GaitTrajectory(table, period, interpolant="pchip")
+    scale = _scale(traj)
+    for k in (1, 2, 5):
+        assert traj.phase_at(k * period - 1e-9 * period) > 99.0
+        assert traj.phase_at(k * period + 1e-9 * period) < 1.0
+        dq, dqd, _ = _seam_jumps(traj.evaluate, period, k)
+        assert np.all(dq <= SEAM_REL * scale[0]) and np.all(dqd <= SEAM_REL * scale[1])
+    # only C1: the acceleration jumps at the knots (the seam is one), as documented
+    _, _, dqdd = _seam_jumps(traj.evaluate, period, 1)
+    assert np.any(dqdd > 1e-2 * scale[2])
+
+
+@pytest.mark.parametrize("period", PERIODS)
+def test_pchip_derivatives_match_finite_differences(table, period) -> None:
+    traj = GaitTrajectory(table, period, interpolant="pchip")
+    _, s_qd, s_qdd = _scale(traj)
+    q = traj.angles_rad
+    knots = np.concatenate([_knot_times(traj, 1), [0.0, 2 * period]])
+    h1, h2 = 1e-5 * period, 1e-4 * period
+    t = np.random.default_rng(3).uniform(-period, 2 * period, 200)
+    gap = np.mod(t[:, None] - knots[None, :] + period / 2, period) - period / 2
+    t = t[np.min(np.abs(gap), axis=1) > 2 * h2]
+    assert t.size > 150
+    _close(traj.velocity_rad_s(t), (q(t + h1) - q(t - h1)) / (2 * h1), 1e-6 * s_qd)
+    fd_qdd = (q(t + h2) - 2 * q(t) + q(t - h2)) / h2**2
+    _close(traj.acceleration_rad_s2(t), fd_qdd, 1e-5 * s_qdd)
+
+    # At a knot: the velocity is continuous, so the central difference C(h) converges to it,
+    # with an error (h/4) (qdd jump) + O(h^2) that the extrapolation 2 C(h/2) - C(h) removes to
+    # first order. The acceleration there is one of its two one-sided limits (which one
+    # depends on the rounding of the knot time's phase): the one-sided differences
+    # F(+-h) = qdd(t +- h) give them after the extrapolation 2 F(h) - F(2 h) (qdd is linear
+    # on a piece).
+    def central(h: float) -> np.ndarray:
+        return (q(knots + h) - q(knots - h)) / (2 * h)
+
+    def one_sided(h: float) -> np.ndarray:
+        return (q(knots + 2 * h) - 2 * q(knots + h) + q(knots)) / h**2
+
+    _close(traj.velocity_rad_s(knots), 2 * central(h1 / 2) - central(h1), 1e-6 * s_qd)
+    # control: the plain central difference at the knots is visibly biased by the jump
+    assert np.max(np.abs(central(1e-2 * period) - traj.velocity_rad_s(knots)) / s_qd) > 1e-4
+    h = 1e-4 * period
+    after = 2 * one_sided(h) - one_sided(2 * h)
+    before = 2 * one_sided(-h) - one_sided(-2 * h)
+    qdd = traj.acceleration_rad_s2(knots)
+    err = np.minimum(np.abs(qdd - after), np.abs(qdd - before))
+    assert np.all(err <= 1e-5 * s_qdd), np.max(err / s_qdd)
+    # and the two limits differ (C1 only): the jump is real, not a finite-difference artefact
+    assert np.max(np.abs(after - before) / s_qdd) > 1e-2
+
+
+def test_pchip_is_carried_by_shift_period_and_other_leg(table: GaitTable) -> None:
+    T = 1.1
+    traj = GaitTrajectory(table, T, interpolant="pchip")
+    # random times: a time on a knot may land on either side of it after the shift's
+    # rounding, and the acceleration jumps there
+    t = np.random.default_rng(4).uniform(-2.0, 3.0, 301)
+    atol = [1e-12 * s for s in _scale(traj)]
+    spline_left = other_leg(GaitTrajectory(table, T))
+    for derived, expected in (
+        (other_leg(traj), traj.evaluate(t + T / 2)),
+        (traj.shifted(0.25), traj.evaluate(t + 0.25 * T)),
+    ):
+        assert derived.interpolant == "pchip"
+        for x, y, tol in zip(derived.evaluate(t), expected, atol, strict=True):
+            _close(x, y, tol)
+    # and the carried interpolant matters: the spline's other leg is a different curve
+    assert np.max(np.abs(other_leg(traj).angles_deg(t) - spline_left.angles_deg(t))) > 1.0
+    slow = traj.with_period(1.6)
+    assert slow.interpolant == "pchip" and slow.phase_at(0.4) == pytest.approx(25.0)
+    phases = np.linspace(0.0, 1.0, 37)
+    np.testing.assert_allclose(slow.angles_deg(phases * 1.6), traj.angles_deg(phases * T),
+                               rtol=0, atol=1e-12)  # fmt: skip
+    assert "pchip" in repr(slow)
+
+
+def test_unknown_interpolant_is_an_error(table: GaitTable) -> None:
+    with pytest.raises(ValueError, match="interpolant"):
+        GaitTrajectory(table, 1.0, interpolant="akima")

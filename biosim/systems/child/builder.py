@@ -20,7 +20,9 @@ Joint ranges (:data:`biosim.systems.child.params.JOINT_RANGE_DEG`, choice) matte
 forward runs; the playback stays inside them, so no limit constraint is active in it.
 
 No contacts: the left foot is fixed by the chain itself (the paper's kinematic and inverse
-study) and the right foot never touches anything; the floor is drawn only.
+study) and the right foot never touches anything; the floor is drawn only. The exception is
+the ``free`` variant (:func:`build_free`): the pelvis on a free joint, both feet on sole boxes
+in contact with the floor, for forward simulation.
 """
 
 from __future__ import annotations
@@ -28,8 +30,10 @@ from __future__ import annotations
 import math
 
 import mujoco
+import numpy as np
 
 from biosim.core import spec_utils
+from biosim.core.contact import ContactGroups
 from biosim.errors import BuildError
 from biosim.systems.child import names
 from biosim.systems.child.params import (
@@ -40,7 +44,7 @@ from biosim.systems.child.params import (
     chain_offsets_m,
 )
 
-VARIANTS = ("fixed_foot", "orthosis", "prosthesis")
+VARIANTS = ("fixed_foot", "orthosis", "prosthesis", "free")
 
 #: Prosthesis rig (:func:`build_prosthesis_rig`), choices: solver reference of the cam
 #: equality and of the knee's extension stop (time constant, damping ratio; the time
@@ -88,7 +92,8 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
             ``orthosis`` (the same chain, the right knee driven only by the cable orthosis:
             :func:`add_orthosis`); ``prosthesis`` (the right leg alone on a swing rig, the
             knee a passive cam knee with its absorber, the hip on a position servo:
-            :func:`build_prosthesis_rig`).
+            :func:`build_prosthesis_rig`); ``free`` (the pelvis on a free joint, the six
+            sagittal joints, sole boxes in contact with the floor: :func:`build_free`).
 
     Returns:
         An uncompiled spec; sim options are set by the runner.
@@ -100,6 +105,8 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
         raise BuildError(f"child: unknown variant {variant!r}; expected one of {VARIANTS}")
     if variant == "prosthesis":
         return build_prosthesis_rig(params)
+    if variant == "free":
+        return build_free(params)
     p = params
     spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
     spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -415,4 +422,124 @@ def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
     act.gainprm[0] = kp
     act.biasprm[:3] = [0.0, -kp, -kv]
     act.info = "child.builder: right-hip position servo (thigh driven along Table I)"
+    return spec
+
+
+def joint_points_m(p: ChildParams) -> dict[str, np.ndarray]:
+    """World position of every chain point A..P and of the toe tip R at the zero pose."""
+    pts = np.cumsum(np.array(chain_offsets_m(p)), axis=0)
+    return dict(zip([*names.LETTERS, "R"], pts, strict=True))
+
+
+def contact_groups(params: ChildParams, variant: str) -> ContactGroups:
+    """``foot_l``, ``foot_r``: the sole boxes of the ``free`` variant (the only variant with
+    contacts; the others have no contact geometry, so the groups are not registered)."""
+    return ContactGroups(
+        groups={names.foot_group(leg): (names.sole(leg),) for leg in ("l", "r")},
+        ground=(names.FLOOR,),
+    )
+
+
+def build_free(params: ChildParams) -> mujoco.MjSpec:
+    """The free-floating child standing on the floor (values: choice unless marked).
+
+    A tree rooted at the pelvis (HAT) on a free joint ``pelvis_free``, at the fixed-foot
+    chain's zero pose: origin at the left hip point H, the right hip I = H + L_8 (-y). Each
+    leg has the three sagittal hinges of the chain, at the chain's points and with the
+    chain's signs (hip flexion at H / I, knee flexion at E / L, ankle at C / N; for the left
+    leg the child is now the distal segment, so its axes are the right leg's); the ten
+    out-of-plane joints, held at 0 in the study, and the toe joints are left out (rigid
+    feet). The 5 mm marker offsets are kept as fixed offsets. Segment masses, COMs and
+    inertias are the chain's (:func:`body_table`), placed at the same world points.
+
+    Each foot carries a sole box (``sole_l`` / ``sole_r``): from ``heel_pad_m`` behind the
+    heel point (B / O, under the ankle) to the toe tip (O_T / R), ``sole_width_m`` wide,
+    ``sole_thickness_m`` thick, its underside at the chain's floor level z = 0, friction
+    ``sole_friction`` (the floor gets the same value). They are the only colliding geoms.
+    Motors: the six sagittal hinges, +-``motor_limit_n_m``.
+    """
+    p = params
+    spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
+    spec_utils.add_light(spec, (0.0, -2.0, 3.0))
+    spec_utils.add_floor(spec, size=3.0, name=names.FLOOR, friction=p.sole_friction)
+    pts = joint_points_m(p)
+    rows = {b.name: b for b in body_table(p)}
+    chain_origin = {b: pts[names.LETTERS[i]] for i, b in enumerate(names.BODIES)}
+
+    def inertial(body: mujoco.MjsBody, row_name: str, origin: np.ndarray) -> None:
+        row = rows[row_name]
+        com = chain_origin[row_name] + np.asarray(row.com_m) - origin
+        spec_utils.set_inertia(body, row.mass_kg, [float(c) for c in com], row.inertia_kg_m2)
+        if row.axis_angle_y_rad:
+            a = row.axis_angle_y_rad / 2.0
+            body.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
+
+    def link(body, name: str, start, end, colour, radius: float = 0.012) -> None:
+        # drawn, massless, non-colliding; start and end in the body frame
+        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                      fromto=[*(float(c) for c in start), *(float(c) for c in end)],
+                      size=[radius, 0, 0], rgba=list(colour), mass=0.0, contype=0,
+                      conaffinity=0)  # fmt: skip
+
+    pelvis = spec.worldbody.add_body(name="pelvis", pos=[float(c) for c in pts["H"]])
+    pelvis.add_freejoint(name=names.FREE_JOINT)
+    inertial(pelvis, "pelvis", pts["H"])
+    link(pelvis, "pelvis_link", np.zeros(3), pts["I"] - pts["H"], _TRUNK, 0.02)
+    hat = rows["pelvis"]
+    pelvis.add_site(name=names.HAT_COM, pos=list(hat.com_m), size=[0.03, 0, 0])
+    colours = {"l": _LEFT, "r": _RIGHT}
+    # (hip, knee, ankle) points and the chain bodies carrying each segment's mass, per leg
+    legs = {"l": ("H", "E", "C"), "r": ("I", "L", "N")}
+    heel = {"l": pts["B"], "r": pts["O"]}
+    axes = {j: AXES[names.JOINTS.index(j)] for j in names.sagittal("r")}
+    for leg, (hip_pt, knee_pt, ankle_pt) in legs.items():
+        # the toe tips: O_T on the floor at (0, L_8 / 2, 0) for the left foot, R for the right
+        tip = np.array([0.0, p.length_m("L_8") / 2.0, 0.0]) if leg == "l" else pts["R"]
+        parent, parent_origin = pelvis, pts["H"]
+        segs = (("thigh", hip_pt, knee_pt), ("shank", knee_pt, ankle_pt), ("foot", ankle_pt, None))
+        for (seg, at, nxt), jname in zip(segs, names.sagittal(leg), strict=True):
+            origin = pts[at]
+            body = parent.add_body(
+                name=f"{seg}_{leg}", pos=[float(c) for c in origin - parent_origin]
+            )
+            lo, hi = JOINT_RANGE_DEG[jname[:-2]]
+            body.add_joint(
+                name=jname,
+                type=mujoco.mjtJoint.mjJNT_HINGE,
+                axis=list(axes[jname[:-1] + "r"]),
+                range=[math.radians(lo), math.radians(hi)],
+                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            )
+            inertial(body, f"{seg}_{leg}", origin)
+            if nxt is not None:
+                link(body, f"{seg}_{leg}_link", np.zeros(3), pts[nxt] - origin, colours[leg])
+            parent, parent_origin = body, origin
+        foot = parent
+        link(foot, f"heel_{leg}_link", np.zeros(3), heel[leg] - parent_origin, colours[leg])
+        link(foot, f"toe_{leg}_link", heel[leg] - parent_origin, tip - parent_origin, colours[leg])
+        back = heel[leg][0] - p.heel_pad_m
+        half = np.array([(tip[0] - back) / 2.0, p.sole_width_m / 2.0, p.sole_thickness_m / 2.0])
+        centre = np.array([(tip[0] + back) / 2.0, heel[leg][1], half[2]]) - parent_origin
+        foot.add_geom(
+            name=names.sole(leg),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[float(c) for c in half],
+            pos=[float(c) for c in centre],
+            friction=[p.sole_friction, 0.005, 0.0001],
+            condim=3,
+            mass=0.0,
+            rgba=[0.2, 0.2, 0.25, 1.0],
+        )
+        site = names.TOE_TIP_L if leg == "l" else names.TOE_TIP_R
+        foot.add_site(name=site, pos=[float(c) for c in tip - parent_origin], size=[0.006, 0, 0])
+    for leg in ("l", "r"):
+        for jname in names.sagittal(leg):
+            spec_utils.add_joint_motor(
+                spec,
+                names.motor(jname),
+                jname,
+                -p.motor_limit_n_m,
+                p.motor_limit_n_m,
+                f"child.builder: sagittal motor at {jname} (free variant)",
+            )
     return spec

@@ -2,7 +2,8 @@
 
 ``table_playback`` is the paper's study in the prescribed-motion run mode
 (:mod:`biosim.core.inverse`): the six sagittal joints follow Table I through the periodic
-spline (:mod:`biosim.systems.child.reference`), the right leg from IC at t = 0, the left leg
+interpolant of ``ChildParams.gait_interpolant`` (PCHIP by default;
+:mod:`biosim.systems.child.reference`), the right leg from IC at t = 0, the left leg
 half a cycle away; the other ten joints are held at 0 and the left foot stays fixed. Every
 sample is solved by ``mj_inverse``; the joint reaction ("connection") forces come from
 ``mj_rnePostConstraint``. The device variants use :class:`OrthosisPlayback` and
@@ -12,6 +13,7 @@ swing, the right-hip servo on Table I's hip.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import mujoco
@@ -19,6 +21,7 @@ import numpy as np
 
 from biosim.core.inverse import JointTrajectoryMotion
 from biosim.core.schema import bounded, params_dataclass
+from biosim.systems.child import names
 from biosim.systems.child.params import ChildParams, cycle_period_s
 from biosim.systems.child.reference import Playback
 
@@ -53,7 +56,7 @@ def period_of(cfg: TablePlaybackConfig, params: ChildParams) -> float:
 def playback_of(cfg: TablePlaybackConfig, params: ChildParams) -> Playback:
     """The two legs' trajectories of a playback config."""
     sign = 1.0 if cfg.ankle_positive == "plantarflexion" else -1.0
-    return Playback(params.age_years, period_of(cfg, params), sign)
+    return Playback(params.age_years, period_of(cfg, params), sign, params.gait_interpolant)
 
 
 class TablePlayback(JointTrajectoryMotion):
@@ -75,11 +78,19 @@ class TablePlayback(JointTrajectoryMotion):
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         """Hold the ten undriven joints at 0 (the pose Table I leaves untouched) and keep the
-        initial state's offset of the six driven ones (0 unless ``initial.offset_deg``)."""
+        initial state's offset of the six driven ones (0 unless ``initial.offset_deg``).
+        In the ``free`` variant the pelvis is held at its initial pose raised by
+        :data:`SUSPEND_LIFT_M`, so that the feet swing clear of the floor (a suspended
+        playback: the pelvis held still)."""
         super().reset(model, data, rng)
-        q0 = self._initial_pose(float(data.time))[0]
+        free = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.FREE_JOINT)
+        # the free variant starts from the upright standing pose (system.initialize)
+        q0 = 0.0 if free >= 0 else self._initial_pose(float(data.time))[0]
         self._offset = data.qpos[self._qadr] - q0
-        self._qpos[:] = 0.0
+        if free < 0:
+            self._qpos[:] = 0.0
+        else:
+            self._qpos[int(model.jnt_qposadr[free]) + 2] += SUSPEND_LIFT_M
 
     def prescribed_state(
         self, model: mujoco.MjModel, t: float
@@ -88,6 +99,11 @@ class TablePlayback(JointTrajectoryMotion):
         qpos, qvel, qacc = super().prescribed_state(model, t)
         qpos[self._qadr] += self._offset
         return qpos, qvel, qacc
+
+
+#: ``table_playback`` on the ``free`` variant: the pelvis is held this far above its standing
+#: pose (m; choice: more than the 7 cm a 30 deg plantarflexed foot reaches below the sole).
+SUSPEND_LIFT_M = 0.15
 
 
 # --- Devices ------------------------------------------------------------------------------
@@ -116,8 +132,6 @@ class OrthosisSolve:
     """
 
     def __init__(self, model: mujoco.MjModel) -> None:
-        from biosim.systems.child import names
-
         self.model = model
         self.data = mujoco.MjData(model)
         self.knee_dof = int(model.joint(names.knee("r")).dofadr[0])
@@ -146,10 +160,23 @@ class OrthosisSolve:
         return tension, self.l0 + tension / self.k - length, tau
 
 
+#: A sample within this time (s) of a phase time counts as on it (the rates of both sides).
+ON_PHASE_TIME_S = 1e-9
+
+
 class OrthosisPlayback(TablePlayback):
     """:class:`TablePlayback` in the ``orthosis`` variant: the spools follow
     :class:`OrthosisSolve` (their rates by central differences, :data:`SPOOL_FD_STEP_S`), so
-    the cable springs supply the right knee's moment and the spool motors pull them."""
+    the cable springs supply the right knee's moment and the spool motors pull them.
+
+    With the default PCHIP the joint accelerations jump at the phase times of either leg (the
+    trajectory is C1), so the knee moment, the cable tension and the spool position jump
+    there too: the spool would need an impulse. The stencil never straddles a phase time:
+    within h of one, the rates are the central differences at t + 2 h (sample after the phase
+    time) or t - 2 h (before it), the mean of both for a sample on it. The position is always
+    the sample's own (so the cables give that sample's knee moment); the impulse is not in
+    the motor force.
+    """
 
     def __init__(self, cfg, params, variant, model) -> None:
         super().__init__(cfg, params, variant, model)
@@ -158,13 +185,41 @@ class OrthosisPlayback(TablePlayback):
     def _base(self, model, t):
         return tuple(np.array(x) for x in super().prescribed_state(model, t))
 
+    def knot_offset_s(self, t: float) -> float:
+        """t minus the nearest phase time of either leg (s)."""
+        best = math.inf
+        for traj in (self.playback.right, self.playback.left):
+            period = traj.period_s
+            # the leg reaches phase p at (p / 100 - shift + k) * period
+            f = traj.table.percent / 100.0 - traj.phase_shift
+            d = t - period * (f + np.round(t / period - f))
+            k = int(np.argmin(np.abs(d)))
+            if abs(d[k]) < abs(best):
+                best = float(d[k])
+        return best
+
     def prescribed_state(self, model, t):
         qpos, qvel, qacc = self._base(model, t)
         h = SPOOL_FD_STEP_S
-        s = [self.solve(*self._base(model, t + k * h))[1] for k in (-1, 0, 1)]
-        qpos[self.solve.spool_q] = s[1]
-        qvel[self.solve.spool_v] = (s[2] - s[0]) / (2.0 * h)
-        qacc[self.solve.spool_v] = (s[2] - 2.0 * s[1] + s[0]) / h**2
+
+        def spool(tt: float) -> np.ndarray:
+            return self.solve(*self._base(model, tt))[1]
+
+        s_t = self.solve(qpos, qvel, qacc)[1]
+        d = self.knot_offset_s(t)
+        if abs(d) > h:
+            centres = [(t, s_t)]
+        else:
+            centres = [(t + c, spool(t + c)) for c, side in ((2 * h, 1), (-2 * h, -1))
+                       if side * d > -ON_PHASE_TIME_S]  # fmt: skip
+        vel, acc = [], []
+        for c, s_c in centres:
+            s_m, s_p = spool(c - h), spool(c + h)
+            vel.append((s_p - s_m) / (2.0 * h))
+            acc.append((s_p - 2.0 * s_c + s_m) / h**2)
+        qpos[self.solve.spool_q] = s_t
+        qvel[self.solve.spool_v] = np.mean(vel, axis=0)
+        qacc[self.solve.spool_v] = np.mean(acc, axis=0)
         return qpos, qvel, qacc
 
 
@@ -174,8 +229,6 @@ class RigPlayback(JointTrajectoryMotion):
     polynomial; the knee's ``qfrc_residual`` is the moment the passive knee would need."""
 
     def __init__(self, cfg, params, variant, model) -> None:
-        from biosim.systems.child import names
-
         self.playback = playback_of(cfg, params)
         self.c1, self.c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
         super().__init__(model, (names.hip("r"), names.knee("r"), names.ABSORBER), self._rig)
@@ -223,7 +276,7 @@ class ThighServo:
         if variant != "prosthesis":
             raise ValueError(f"thigh_servo drives the prosthesis rig, not variant {variant!r}")
         period = cfg.period_s if cfg.period_s > 0 else cycle_period_s(params.age_years)
-        self.playback = Playback(params.age_years, period)
+        self.playback = Playback(params.age_years, period, interpolant=params.gait_interpolant)
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         self._ctrl = np.zeros(model.nu)
@@ -238,3 +291,55 @@ def make_thigh_servo(
 ) -> ThighServo:
     """``ControllerEntry.make`` of :class:`ThighServo`."""
     return ThighServo(cfg, params, variant)
+
+
+# --- Free-floating variant ----------------------------------------------------------------
+@params_dataclass
+class StandPdConfig:
+    """Standing of the ``free`` variant: PD motors hold the six sagittal joints at 0 (the
+    upright pose, both feet flat; choice).
+
+    Attributes:
+        kp_n_m_per_rad: stiffness of every joint's PD (choice: about 5 times the gravity
+            stiffness m g h of the 7 y body about the ankles, 212 N m/rad).
+        kv_n_m_s_per_rad: damping of every joint's PD (choice: the control is held over each
+            step, and a foot off the floor, about 2e-3 kg m^2 about its ankle, rattles for
+            kv dt / I above about 2: at dt = 0.25 ms kv must stay below about 16).
+
+    The torque is clipped to the motors' +-``motor_limit_n_m``. ``kp = kv = 0`` is the
+    do-nothing baseline (zero torque).
+    """
+
+    kp_n_m_per_rad: bounded(0.0, 1e5) = 1000.0
+    kv_n_m_s_per_rad: bounded(0.0, 1e4) = 10.0
+
+
+class StandPd:
+    """Forward controller of the ``free`` variant: tau = -kp q - kv qd on the six sagittal
+    joints (target 0), clipped to the motor limits."""
+
+    def __init__(self, cfg: StandPdConfig, params: ChildParams, variant: str) -> None:
+        if variant != "free":
+            raise ValueError(f"stand_pd drives the free variant, not variant {variant!r}")
+        self.cfg = cfg
+        self.limit = params.motor_limit_n_m
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        joints = [j for leg in ("r", "l") for j in names.sagittal(leg)]
+        self._qadr = np.array([model.joint(j).qposadr[0] for j in joints])
+        self._vadr = np.array([model.joint(j).dofadr[0] for j in joints])
+        self._act = np.array([model.actuator(names.motor(j)).id for j in joints])
+        self._ctrl = np.zeros(model.nu)
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        tau = -self.cfg.kp_n_m_per_rad * data.qpos[self._qadr]
+        tau -= self.cfg.kv_n_m_s_per_rad * data.qvel[self._vadr]
+        self._ctrl[self._act] = np.clip(tau, -self.limit, self.limit)
+        return self._ctrl
+
+
+def make_stand_pd(
+    cfg: StandPdConfig, params: ChildParams, variant: str, model: mujoco.MjModel
+) -> StandPd:
+    """``ControllerEntry.make`` of :class:`StandPd`."""
+    return StandPd(cfg, params, variant)

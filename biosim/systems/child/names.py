@@ -152,3 +152,20 @@ ABSORBER_BODY = "absorber_piston"
 ABSORBER = "absorber_slide"
 CAM = "cam_coupling"
 HIP_SERVO = "hip_flexion_r_servo"
+
+
+# --- Free-floating variant (README "Variant free") ---------------------------------------
+#: The pelvis's free joint, the two sole boxes (the only colliding geoms) and the contact
+#: groups they form.
+FREE_JOINT = "pelvis_free"
+FREE_BODIES = ("pelvis", "thigh_l", "shank_l", "foot_l", "thigh_r", "shank_r", "foot_r")
+
+
+def sole(leg: str) -> str:
+    """Sole box geom of ``leg``'s foot (the foot's contact geometry)."""
+    return f"sole_{leg}"
+
+
+def foot_group(leg: str) -> str:
+    """Contact group of ``leg``'s foot (``foot_l``, ``foot_r``)."""
+    return f"foot_{leg}"

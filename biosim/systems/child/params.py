@@ -71,7 +71,7 @@ AXES = (
 )
 
 #: Joint ranges (deg) per joint kind, anatomical signs (choice: generous limits that only a
-#: forward run reaches; Table I's spline stays inside them, and the ten held joints sit at
+#: forward run reaches; the Table I trajectory stays inside them, and the ten held joints sit at
 #: 0; they keep a collapsing forward chain out of the hip's gimbal singularity).
 JOINT_RANGE_DEG = {
     "toe": (-45.0, 45.0),
@@ -170,6 +170,20 @@ class ChildParams:
         extension_stop_deg: the prosthetic knee's extension stop (joint range lower end).
         hip_servo_kp_n_m_per_rad, hip_servo_kv_n_m_s_per_rad: the prosthesis run's right-hip
             position servo (force limit ``motor_limit_n_m``; choice).
+        sole_friction: sliding friction coefficient of the sole-floor contact of the
+            ``free`` variant (choice: shoe sole on a hard floor); the floor gets the same
+            value, so MuJoCo's combination (the maximum of the two) is this coefficient.
+        heel_pad_m: how far the sole box reaches behind the heel point B/O (the chain's
+            heel is directly under the ankle; choice: a child's heel pad).
+        sole_width_m, sole_thickness_m: the sole box (choice).
+        gait_interpolant: how Table I's 8 points per joint become q(t) for every run mode
+            (playback, initial state, the prosthesis hip servo); choice, README "Controller".
+            ``pchip`` (default): the periodic shape-preserving cubic Hermite of
+            :mod:`biosim.common.gait`, which stays within the tabulated values between the
+            phases, so each joint's range over the cycle is Table I's range (the gated
+            quantity); it is C1, the acceleration jumps at the phase times. ``spline``: the
+            periodic C2 cubic spline, which overshoots Table I between the phases (knee range
+            61.0 deg against the table's 52.8 deg at 4 y), an artefact of the interpolant.
     """
 
     age_years: Age = 4
@@ -194,6 +208,11 @@ class ChildParams:
     extension_stop_deg: bounded(-15.0, 10.0) = 0.0
     hip_servo_kp_n_m_per_rad: bounded(1.0, 1e5) = 3000.0
     hip_servo_kv_n_m_s_per_rad: bounded(0.0, 1e4) = 30.0
+    sole_friction: bounded(0.1, 2.0) = 0.9
+    heel_pad_m: bounded(0.0, 0.1) = 0.04
+    sole_width_m: bounded(0.02, 0.15) = 0.06
+    sole_thickness_m: bounded(0.002, 0.05) = 0.01
+    gait_interpolant: Literal["pchip", "spline"] = "pchip"
 
     @property
     def body_mass_kg(self) -> float:

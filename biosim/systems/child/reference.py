@@ -2,9 +2,10 @@
 
 Each age segment's 8 phase values per joint (hip, knee, ankle; degrees) are placed at the
 Perry phase midpoints (:data:`biosim.systems.child.params.PHASE_PERCENT`, [perry]) and
-interpolated by :class:`biosim.common.gait.GaitTrajectory` (periodic cubic spline through
-every table point). The right leg starts the cycle at IC (t = 0); the left (stance) leg is the
-same curve half a cycle away (:func:`biosim.common.gait.other_leg`).
+interpolated by :class:`biosim.common.gait.GaitTrajectory` through every table point (the
+periodic PCHIP by default, ``ChildParams.gait_interpolant``). The right leg starts the cycle
+at IC (t = 0); the left (stance) leg is the same curve half a cycle away
+(:func:`biosim.common.gait.other_leg`).
 """
 
 from __future__ import annotations
@@ -74,11 +75,15 @@ class Playback:
         period_s: gait-cycle period.
         ankle_sign: +1 reads Table I's ankle + as plantarflexion (the model's positive
             ankle), -1 as dorsiflexion.
+        interpolant: ``"pchip"`` (the child's default, ``ChildParams.gait_interpolant``) or
+            ``"spline"`` (:class:`biosim.common.gait.GaitTrajectory`).
     """
 
-    def __init__(self, age: int, period_s: float, ankle_sign: float = 1.0) -> None:
+    def __init__(
+        self, age: int, period_s: float, ankle_sign: float = 1.0, interpolant: str = "pchip"
+    ) -> None:
         self.table = gait_table(age)
-        self.right = GaitTrajectory(self.table, period_s)
+        self.right = GaitTrajectory(self.table, period_s, interpolant=interpolant)
         self.left = other_leg(self.right)
         self.sign = np.array([1.0, 1.0, ankle_sign])
 

@@ -9,6 +9,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from biosim.core import contact
 from biosim.core.checks import ComparisonCheck, PaperCheck
 from biosim.core.inverse import set_motion
 from biosim.core.plots import Panel, curve_with_paper_values_png, time_series_png
@@ -18,10 +19,12 @@ from biosim.core.schema import CameraConfig, SimConfig
 from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.child import dynamics, names
-from biosim.systems.child.builder import VARIANTS, build
+from biosim.systems.child.builder import VARIANTS, build, contact_groups
 from biosim.systems.child.controllers import (
+    StandPdConfig,
     TablePlaybackConfig,
     ThighServoConfig,
+    make_stand_pd,
     make_table_playback,
     make_thigh_servo,
     period_of,
@@ -38,13 +41,22 @@ SWING_WINDOW = (60.0, 100.0)
 KNEE_JOINT = "M"
 #: The paper's "I-joint" ([child] Figs. 17-18): the first right-hip joint on our reading.
 I_JOINT = "I"
-#: Table I ranges: the spline through the table may exceed the 8 values between them;
-#: allowed relative excess (acceptance choice).
+#: Table I ranges: allowed relative difference of the cycle's range from the table's
+#: (acceptance choice; the default PCHIP stays within the 8 values, the spline exceeds them).
 RANGE_TOL = 0.05
 #: A recorded sample counts as "at" a phase time when it is this close (s).
 PHASE_TIME_TOL_S = 1e-9
 #: Every numpy-method evaluation uses every n-th sample (cost; choice).
 PAPER_METHOD_STRIDE = 4
+#: ``free`` variant: the initial gap between the soles and the floor (m; choice), the window
+#: at the end of a standing run that the checks average over (s), and the checks' limits
+#: (acceptance choices): |sum of vertical GRF / (m g) - 1|, |left share - 0.5|, and the
+#: pelvis height's range in the window.
+FREE_START_GAP_M = 1e-3
+FREE_WINDOW_S = 1.0
+FREE_WEIGHT_TOL = 0.01
+FREE_SPLIT_TOL = 0.05
+FREE_PELVIS_RANGE_M = 1e-3
 
 
 def initialize(
@@ -59,6 +71,8 @@ def initialize(
     initial = perturbed(initial, rng)  # off (unchanged, nothing drawn) unless scale > 0
     pb = playback_of(TablePlaybackConfig(), params)
     q, qd, _ = pb(0.0)
+    if variant == "free":  # standing upright: zero angles, plus the offset
+        q, qd = np.zeros_like(q), np.zeros_like(qd)
     # The prosthesis rig moves only the right hip and knee; the rest is locked at 0.
     moving = (names.hip("r"), names.knee("r")) if variant == "prosthesis" else pb.joints
     for k, j in enumerate(pb.joints):
@@ -71,6 +85,12 @@ def initialize(
         c1, c2 = params.cam_c1_m_per_rad, params.cam_c2_m_per_rad2
         data.qpos[model.joint(names.ABSORBER).qposadr[0]] = c1 * th + c2 * th**2
         data.qvel[model.joint(names.ABSORBER).dofadr[0]] = (c1 + 2.0 * c2 * th) * w
+    if variant == "free":
+        # Standing on the floor: the pelvis free joint where the chain has it (the soles'
+        # undersides at z = 0), lifted by FREE_START_GAP_M; upright, at rest.
+        adr = model.joint(names.FREE_JOINT).qposadr[0]
+        data.qpos[adr + 2] += FREE_START_GAP_M
+        data.qvel[:] = 0.0
     if variant == "orthosis":
         # Spools where both cables are just taut (zero tension) at the initial pose.
         mujoco.mj_kinematics(model, data)
@@ -92,11 +112,18 @@ def signals(model: mujoco.MjModel, params: ChildParams, variant: str) -> dict[st
             "knee_r_pos_m": lambda m, d: d.xpos[knee].copy(),
         }
     hat = model.site(names.HAT_COM).id
-    return {
+    out = {
         "toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy(),
         "hat_com_pos_m": lambda m, d: d.site_xpos[hat].copy(),
         "knee_r_pos_m": lambda m, d: d.xpos[knee].copy(),
     }
+    if variant == "free":
+        # Ground reaction per foot (foot_l, foot_r) from core.contact; only this variant has
+        # contact geometry, so the groups are not registered for the whole system.
+        pelvis = model.body("pelvis").id
+        out["pelvis_pos_m"] = lambda m, d: d.xpos[pelvis].copy()
+        out.update(contact.signals(model, contact_groups(params, variant)))
+    return out
 
 
 def _deg(run: RunData, joint: str) -> np.ndarray:
@@ -220,8 +247,10 @@ def paper_method_error(run: RunData) -> dict[str, float]:
     }
 
 
-def _force_stats(run: RunData, letter: str, window: np.ndarray) -> dict[str, float]:
-    j = run.model.joint(names.joint(letter)).id
+def _force_stats(
+    run: RunData, letter: str, window: np.ndarray, joint: str | None = None
+) -> dict[str, float]:
+    j = run.model.joint(joint or names.joint(letter)).id
     fw = run.arrays["joint_reaction_world"][:, j, :3]
     fb = run.arrays["joint_reaction_body"][:, j, :3]
     mag = np.linalg.norm(fw, axis=1)
@@ -397,9 +426,50 @@ def orthosis_metrics(run: RunData) -> dict[str, float]:
     }
 
 
+def free_stand_metrics(run: RunData) -> dict[str, Any]:
+    """``free`` variant, forward standing: ground reactions, their split, the pelvis height.
+
+    The checks use the last :data:`FREE_WINDOW_S` of the run (the child has settled by then
+    in a run of at least twice that); vertical GRF per foot from the contact signals.
+    """
+    p, m, t = run.params, run.model, run.time
+    weight = float(m.body_subtreemass[0] * np.linalg.norm(m.opt.gravity))
+    fz = {leg: run.signal(f"grf_{names.foot_group(leg)}_n")[:, 2] for leg in ("l", "r")}
+    z = run.signal("pelvis_pos_m")[:, 2]
+    joints = [j for leg in ("r", "l") for j in names.sagittal(leg)]
+    q = np.degrees(np.column_stack([run.qpos_of(j) for j in joints]))
+    motors = [m.actuator(names.motor(j)).id for j in joints]
+    out: dict[str, Any] = {
+        "age_years": p.age_years,
+        "body_mass_kg": float(m.body_subtreemass[0]),
+        "weight_n": weight,
+        "pelvis_height_start_m": float(z[0]),
+        "pelvis_height_end_m": float(z[-1]),
+        "pelvis_drop_m": float(z[0] - z.min()),
+        "motor_peak_n_m": float(np.abs(run.arrays["actuator_force"][:, motors]).max()),
+    }
+    if t[-1] - t[0] >= 2.0 * FREE_WINDOW_S * (1 - 1e-9):
+        w = t >= t[-1] - FREE_WINDOW_S * (1 + 1e-9)
+        total = float((fz["l"][w] + fz["r"][w]).mean())
+        out["window"] = {
+            "grf_vertical_over_weight": total / weight,
+            "left_share": float(fz["l"][w].mean()) / total if total > 0 else math.nan,
+            "pelvis_height_range_m": float(np.ptp(z[w])),
+            "pelvis_height_mean_m": float(z[w].mean()),
+            "joint_angle_max_abs_deg": float(np.abs(q[w]).max()),
+        }
+    else:
+        out["not_applicable"] = {"window": f"the run is shorter than {2 * FREE_WINDOW_S:g} s"}
+    return out
+
+
 def metrics(run: RunData) -> dict[str, Any]:
     """Table I playback: ranges, table points, connection forces, balance, two methods.
-    The device variants add (orthosis) or report instead (prosthesis) their own metrics."""
+    The device variants add (orthosis) or report instead (prosthesis) their own metrics;
+    the ``free`` variant reports its standing (or, played back suspended, the table points,
+    ranges and the knee force)."""
+    if run.config.variant == "free" and run.config.controller_name == "stand_pd":
+        return free_stand_metrics(run)
     if run.config.variant == "prosthesis":
         if run.config.controller_name == "thigh_servo":
             return prosthesis_metrics(run)
@@ -437,6 +507,11 @@ def metrics(run: RunData) -> dict[str, Any]:
         why["ranges"] = "the run is shorter than one gait cycle"
     phase = _right_phase(run)
     window = (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+    if run.config.variant == "free":
+        # suspended playback (pelvis held still): the knee flexion joint carries the shank
+        if window.any():
+            out["knee_force"] = _force_stats(run, "L", window, joint=names.knee("r"))
+        return out
     if window.any():
         out["knee_force"] = _force_stats(run, KNEE_JOINT, window)
         out["knee_flexion_joint_force"] = _force_stats(run, "L", window)
@@ -463,7 +538,11 @@ def metrics(run: RunData) -> dict[str, Any]:
 
 
 def _is_playback(cfg: Any) -> bool:
-    return cfg.controller_name == "table_playback" and cfg.variant != "prosthesis"
+    return cfg.controller_name == "table_playback" and cfg.variant not in ("prosthesis", "free")
+
+
+def _is_free_stand(cfg: Any) -> bool:
+    return cfg.variant == "free" and cfg.controller_name == "stand_pd"
 
 
 def _is_orthosis(cfg: Any) -> bool:
@@ -475,8 +554,9 @@ def _is_prosthesis_swing(cfg: Any) -> bool:
 
 
 def _range_check(col: str) -> PaperCheck:
-    # The knee is a report: the periodic spline through Table I overshoots the tabulated
-    # ISw peak by about 7 deg between PSw (55 %) and MSw (80 %) (README "Checks").
+    # A gate for all three joints: with the default PCHIP the trajectory never leaves Table I's
+    # values between the phases; the C2 spline (``gait_interpolant: spline``) overshoots the
+    # knee by about 8 deg and fails it (README "Checks").
     return PaperCheck(
         name=f"table1_range_{col}",
         source=f"[child] Table I ({col}, max - min of the 8 phases, derived)",
@@ -485,7 +565,7 @@ def _range_check(col: str) -> PaperCheck:
         tolerance=RANGE_TOL,
         metric=f"ranges.{col}.range_deg",
         expected=lambda run: table_range_deg(run.params.age_years)[col],
-        kind="report" if col == "knee" else "gate",
+        kind="gate",
         applies=_is_playback,
     )
 
@@ -565,6 +645,43 @@ PROSTHESIS_CHECKS = (
     ),
 )
 
+FREE_CHECKS = (
+    PaperCheck(
+        name="free_stand_weight",
+        source="derived (Newton at rest: sum of vertical GRF = m g)",
+        description=f"mean vertical GRF of both feet / (m g), last {FREE_WINDOW_S:g} s",
+        unit="-",
+        paper_value=1.0,
+        tolerance=FREE_WEIGHT_TOL,
+        tolerance_kind="abs",
+        metric="window.grf_vertical_over_weight",
+        applies=_is_free_stand,
+    ),
+    PaperCheck(
+        name="free_stand_split",
+        source="derived (symmetric upright stance)",
+        description=f"left foot's share of the vertical GRF, last {FREE_WINDOW_S:g} s",
+        unit="-",
+        paper_value=0.5,
+        tolerance=FREE_SPLIT_TOL,
+        tolerance_kind="abs",
+        metric="window.left_share",
+        applies=_is_free_stand,
+    ),
+    PaperCheck(
+        name="free_stand_pelvis_steady",
+        source="derived (standing still)",
+        description=f"pelvis height max - min over the last {FREE_WINDOW_S:g} s",
+        unit="m",
+        paper_value=0.0,
+        tolerance=FREE_PELVIS_RANGE_M,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="window.pelvis_height_range_m",
+        applies=_is_free_stand,
+    ),
+)
+
 DEVICE_CHECKS = (
     PaperCheck(
         name="orthosis_cable_peak",
@@ -633,6 +750,7 @@ PAPER_CHECKS = (
     ),
     *DEVICE_CHECKS,
     *PROSTHESIS_CHECKS,
+    *FREE_CHECKS,
 )
 
 
@@ -700,16 +818,38 @@ def prosthesis_plots(run: RunData, out_dir: Path) -> None:
     )
 
 
+def free_stand_plots(run: RunData, out_dir: Path) -> None:
+    """``free`` standing: vertical GRF per foot (with m g and m g / 2), pelvis height."""
+    m, t = run.model, run.time
+    weight = float(m.body_subtreemass[0] * np.linalg.norm(m.opt.gravity))
+    fz = {f"foot_{leg}": run.signal(f"grf_{names.foot_group(leg)}_n")[:, 2] for leg in "lr"}
+    fz["sum"] = fz["foot_l"] + fz["foot_r"]
+    time_series_png(
+        out_dir / "child_free_stand.png",
+        t,
+        [
+            Panel("vertical GRF", "N", fz, reference={"m g": weight, "m g / 2": weight / 2}),
+            Panel("pelvis height", "m", {"pelvis z": run.signal("pelvis_pos_m")[:, 2]}),
+        ],
+        title=f"free-floating child standing, {run.params.age_years} y",
+    )
+
+
 def check_config(cfg: Any) -> None:
     """``thigh_servo`` drives only the prosthesis rig (its one actuator is the hip servo)."""
     if cfg.controller_name == "thigh_servo" and cfg.variant != "prosthesis":
         raise ConfigError("controller.name", "thigh_servo", "variant prosthesis")
+    if cfg.controller_name == "stand_pd" and cfg.variant != "free":
+        raise ConfigError("controller.name", "stand_pd", "variant free")
 
 
 def plots(run: RunData, out_dir: Path) -> None:
     """Right-leg angles with Table I's points; knee force components with the paper's value."""
     if run.config.variant == "prosthesis":
         prosthesis_plots(run, out_dir)
+        return
+    if _is_free_stand(run.config):
+        free_stand_plots(run, out_dir)
         return
     p = run.params
     cfg = run.config.controller
@@ -735,6 +875,8 @@ def plots(run: RunData, out_dir: Path) -> None:
         "right-leg angle (deg)",
         title=f"Table I playback, {p.age_years} y (markers: Table I)",
     )
+    if run.config.variant == "free":
+        return  # suspended playback: the angles only (the knee force is in metrics.json)
     m = run.model
     j = m.joint(names.joint(KNEE_JOINT)).id
     fb = run.arrays["joint_reaction_body"][:, j, :3]
@@ -794,12 +936,17 @@ SYSTEM = SystemEntry(
         "table_playback": ControllerEntry(
             TablePlaybackConfig,
             make_table_playback,
-            "prescribed motion: Table I through a periodic spline, inverse dynamics",
+            "prescribed motion: Table I through a periodic PCHIP, inverse dynamics",
         ),
         "thigh_servo": ControllerEntry(
             ThighServoConfig,
             make_thigh_servo,
             "prosthesis rig: right-hip servo on Table I's hip, the cam knee swings passively",
+        ),
+        "stand_pd": ControllerEntry(
+            StandPdConfig,
+            make_stand_pd,
+            "free variant: PD motors hold the upright pose, the child stands on its feet",
         ),
     },
     default_controller="table_playback",

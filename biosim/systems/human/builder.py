@@ -244,6 +244,13 @@ WALK_AID_DOFS = {
 }
 
 
+#: Drawn harness (visual only): strap half-spacing and spreader-bar height above the pelvis
+#: COM (m, choice: outside the trunk, above the head).
+HARNESS_DRAWN_HALF_WIDTH_M = 0.22
+HARNESS_DRAWN_HEIGHT_M = 0.95
+_HARNESS = (0.9, 0.6, 0.1, 1.0)
+
+
 def _walk_aids(spec: mujoco.MjSpec, p: HumanParams) -> None:
     """The body-weight-support harness (lift only, 0..limit) and the pelvis stabiliser
     (README "Assisted walking"): motors with a 6-vector gear on the pelvis free joint."""
@@ -262,3 +269,12 @@ def _walk_aids(spec: mujoco.MjSpec, p: HumanParams) -> None:
             forcerange=[lo, lim],
             forcelimited=True,
         ).info = f"human.builder: walking aid on the pelvis free joint, DOF {dof}"
+    # Drawn only (no mass, no contact): two harness straps from the pelvis sides up to an
+    # overhead spreader bar, the frame the harness and the stabiliser stand for.
+    pelvis = spec.body(names.ROOT)
+    top = HARNESS_DRAWN_HEIGHT_M
+    for k, y in enumerate((-HARNESS_DRAWN_HALF_WIDTH_M, HARNESS_DRAWN_HALF_WIDTH_M)):
+        _capsule(pelvis, f"harness_strap_{k}", (0.0, y, 0.0), (0.0, y, top), 0.008, _HARNESS,
+                 collide=False)  # fmt: skip
+    _capsule(pelvis, "harness_spreader", (0.0, -HARNESS_DRAWN_HALF_WIDTH_M, top),
+             (0.0, HARNESS_DRAWN_HALF_WIDTH_M, top), 0.02, _HARNESS, collide=False)  # fmt: skip

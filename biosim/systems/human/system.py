@@ -16,7 +16,7 @@ from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
-from biosim.systems.human import names, opensim, walking
+from biosim.systems.human import names, opensim, squat, walking
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
 from biosim.systems.human.controllers import (
     GaitPlaybackConfig,
@@ -27,6 +27,7 @@ from biosim.systems.human.controllers import (
     upright_qpos,
 )
 from biosim.systems.human.params import HumanInitialState, HumanParams
+from biosim.systems.human.walking import FALL_HEIGHT_FRACTION
 
 #: Standing checks: the last second is averaged (choice).
 STAND_WINDOW_S = 1.0
@@ -138,8 +139,18 @@ def _stand_metrics(run: RunData) -> dict[str, Any]:
             else math.nan
         ),
         "pelvis_height_max_deviation_m": float(np.abs(z - z[0]).max()),
+        "pelvis_height_last_s_max_deviation_m": float(np.abs(z[last] - z[0]).max()),
+        "pelvis_height_min_over_standing": float(z.min() / run.params.standing_pelvis_height_m),
         "zmp_support_margin_min_m": _zmp_margin(run, np.ones(len(t), dtype=bool)),
         "non_foot_ground_force_max_n": fall_force,
+        "balance_kept": bool(
+            z.min() >= FALL_HEIGHT_FRACTION * run.params.standing_pelvis_height_m
+            and fall_force == 0.0
+        ),
+        "grf_z_over_weight_peak": {
+            s: float(run.signal(f"grf_{names.foot_group(s)}_n")[:, 2].max() / w)
+            for s in names.SIDES
+        },
         "orthosis": _orthosis_stats(run, run.arrays["ctrl"]),
     }
     return out
@@ -176,17 +187,44 @@ def _walk_metrics(run: RunData) -> dict[str, Any]:
     }
 
 
+def _squat_metrics(run: RunData) -> dict[str, Any]:
+    """Squat: the estimator and balance metrics of :func:`squat.squat_metrics`, plus the
+    standing balance measures (ZMP margin, non-foot contact, pelvis) and the orthosis."""
+    z = run.signal("pelvis_pos_m")[:, 2]
+    other = [names.BODY_GROUP] + [names.hand_group(s) for s in names.SIDES]
+    return squat.squat_metrics(run) | {
+        "duration_s": float(run.time[-1] - run.time[0]),
+        "body_weight_n": _weight(run),
+        "zmp_support_margin_min_m": _zmp_margin(run, np.ones(len(run.time), dtype=bool)),
+        "non_foot_ground_force_max_n": max(
+            float(np.abs(run.signal(f"grf_normal_{g}_n")).max()) for g in other
+        ),
+        "pelvis_height_min_over_standing": float(z.min() / run.params.standing_pelvis_height_m),
+        "orthosis": _orthosis_stats(run, run.arrays["actuator_force"]),
+    }
+
+
 def metrics(run: RunData) -> dict[str, Any]:
     """Standing (forward) or walking inverse dynamics (prescribed), by the controller."""
     if run.config.controller_name == "gait_playback":
         return _walk_metrics(run)
     if run.config.controller_name == "assisted_walk":
         return walking.walk_metrics(run)
+    if run.config.controller_name == "squat":
+        return _squat_metrics(run)
     return _stand_metrics(run)
 
 
 def _is_stand(cfg: Any) -> bool:
     return cfg.controller_name == "lqr_stand" and cfg.params.floor_contact
+
+
+def _is_push(cfg: Any) -> bool:
+    return _is_stand(cfg) and cfg.controller.push_impulse_n_s != 0.0
+
+
+def _is_quiet(cfg: Any) -> bool:
+    return _is_stand(cfg) and not _is_push(cfg)
 
 
 def _is_walk(cfg: Any) -> bool:
@@ -226,7 +264,44 @@ PAPER_CHECKS = (
         tolerance_kind="abs",
         comparison="at_most",
         metric="pelvis_height_max_deviation_m",
-        applies=_is_stand,
+        applies=_is_quiet,
+    ),
+    PaperCheck(
+        name="push_dip",
+        source="(choice) how far the hip strategy lowers the pelvis while it absorbs a push",
+        description="max |pelvis height - initial| over the run",
+        unit="m",
+        paper_value=0.0,
+        tolerance=PELVIS_BAND_M,
+        tolerance_kind="abs",
+        comparison="at_most",
+        kind="report",
+        metric="pelvis_height_max_deviation_m",
+        applies=_is_push,
+    ),
+    PaperCheck(
+        name="no_fall_during_push",
+        source="(choice) balance kept: the pelvis never below 0.8 of its standing height",
+        description="lowest pelvis height over the run / standing pelvis height",
+        unit="-",
+        paper_value=FALL_HEIGHT_FRACTION,
+        tolerance=0.0,
+        tolerance_kind="abs",
+        comparison="at_least",
+        metric="pelvis_height_min_over_standing",
+        applies=_is_push,
+    ),
+    PaperCheck(
+        name="pelvis_recovered",
+        source="(choice) recovered: the pelvis back within 2 cm of its height over the last second",
+        description="max |pelvis height - initial| over the last second",
+        unit="m",
+        paper_value=0.0,
+        tolerance=PELVIS_BAND_M,
+        tolerance_kind="abs",
+        comparison="at_most",
+        metric="pelvis_height_last_s_max_deviation_m",
+        applies=_is_push,
     ),
     PaperCheck(
         name="only_feet_touch",
@@ -276,6 +351,7 @@ def plots(run: RunData, out_dir: Path) -> None:
            for j in names.orthosis_joints(s)}  # fmt: skip
     power = {j: v * run.qvel_of(j) for j, v in tau.items()}
     grf = {s: run.signal(f"grf_{names.foot_group(s)}_n")[:, 2] for s in names.SIDES}
+    cop = {f"foot_{s} x": run.signal(f"cop_{names.foot_group(s)}_m")[:, 0] for s in names.SIDES}
     zmp = run.signal("zmp_m")
     time_series_png(
         out_dir / "human_orthosis.png",
@@ -288,6 +364,7 @@ def plots(run: RunData, out_dir: Path) -> None:
         t,
         [
             Panel("vertical GRF", "N", {f"foot_{s}": v for s, v in grf.items()}),
+            Panel("centre of pressure", "m", cop),
             Panel("ZMP", "m", {"x": zmp[:, 0], "y": zmp[:, 1]}),
         ],
         title="ground reaction",
@@ -318,13 +395,21 @@ SYSTEM = SystemEntry(
             walking.make_assisted_walk,
             "walking: [perry] hip/knee tracking by the orthosis, optional harness + stabiliser",
         ),
+        "squat": ControllerEntry(
+            squat.SquatConfig,
+            squat.make_squat,
+            "squat, feet flat: equilibrium-family feed-forward, scheduled LQR + knee PD",
+        ),
     },
     default_controller="lqr_stand",
     sim_defaults=SimConfig(duration_s=3.0, timestep_s=1e-3, ctrl_dt_s=1e-3),
-    camera=CameraConfig(mode="track", body="pelvis", distance=3.0, azimuth_deg=120.0),
+    # Side view (from the right, looking along +y) and front view (looking along -x) of the
+    # tracked pelvis, side by side in one video.
+    camera=CameraConfig(mode="track", body="pelvis", distance=3.0, azimuth_deg=90.0),
+    extra_views=(CameraConfig(mode="track", body="pelvis", distance=3.0, azimuth_deg=180.0),),
     signals=signals,
     metrics=metrics,
-    paper_checks=PAPER_CHECKS + walking.WALK_CHECKS,
+    paper_checks=PAPER_CHECKS + walking.WALK_CHECKS + squat.SQUAT_CHECKS,
     plots=plots,
     extras=opensim.export,
     contact_groups=contact_groups,

@@ -12,8 +12,10 @@ Each leg::
 centred opposite the knee, so it rolls on the ground and the contact point travels along the
 arc (chord knee-contact = 2 r_l cos psi). The chord slide lets the arc move toward the knee
 along its diameter; its spring is the actuator ``c_leg_stiffness_<leg>``
-(force = -k * ctrl * compression), whose ctrl the controller sets every step from psi and the
-sliding appendage (:func:`kinematics.slide_stiffness_factor`).
+(force = -k * ctrl * compression), whose ctrl the controller sets every control period from psi
+and the sliding appendage (:func:`kinematics.slide_stiffness_factor`). The hip and knee motors
+are voltage-limited DC motors whose torque-speed line MuJoCo applies at every step
+(:func:`_add_motor`).
 
 Variants: ``planar`` (planar root x, z, pitch; legs ``back``/``front``, each the lumped pair:
 twice one leg's mass, inertia, stiffness and torque) and ``spatial`` (free root; four legs).
@@ -182,14 +184,51 @@ def _add_leg(
         (names.hip_motor(leg), names.hip(leg), p.hip_torque_max_n_m),
         (names.knee_motor(leg), names.knee(leg), p.knee_torque_max_n_m),
     ):
+        _add_motor(spec, motor, joint, limit, n, p)
+
+
+def _add_motor(
+    spec: mujoco.MjSpec, motor: str, joint: str, stall: float, n: int, p: QuadrupedParams
+) -> None:
+    """Hip or knee motor of one model leg; its force is the torque per physical leg.
+
+    ``torque_speed_line``: the voltage-limited DC motor through its gear as MuJoCo terms, so
+    that the line holds at every physics step, not only when the controller runs: ctrl u in
+    [-1, 1] is the drive voltage over the bus voltage, the force tau_s u - (tau_s / omega_0)
+    omega (gain tau_s, velocity bias, the back-EMF), clamped to +-tau_s (the current limit).
+    At joint speed omega that reaches exactly [-tau_s, tau_s (1 - omega / omega_0)] for
+    0 <= omega <= omega_0 (mirrored for omega < 0), the line of
+    :func:`params.motor_torque_limits`; above omega_0 full voltage brakes. The actuator's
+    velocity is gear * omega (gear n lumps n physical legs), hence the n in the bias.
+    ``ideal``: ctrl is the torque, limited to +-tau_s.
+    """
+    if p.motor_model == "ideal":
         spec.add_actuator(
             name=motor,
             target=joint,
             trntype=mujoco.mjtTrn.mjTRN_JOINT,
             gear=[float(n), 0, 0, 0, 0, 0],
-            ctrlrange=[-limit, limit],
+            ctrlrange=[-stall, stall],
             ctrllimited=True,
-        ).info = f"quadruped.builder: {motor}, N m per physical leg"
+        ).info = f"quadruped.builder: {motor}, ctrl = torque (N m) per physical leg"
+        return
+    spec.add_actuator(
+        name=motor,
+        target=joint,
+        trntype=mujoco.mjtTrn.mjTRN_JOINT,
+        gear=[float(n), 0, 0, 0, 0, 0],
+        gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+        gainprm=[stall] + [0.0] * 9,
+        biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+        biasprm=[0.0, 0.0, -stall / (n * p.joint_no_load_speed_rad_per_s)] + [0.0] * 7,
+        ctrlrange=[-1.0, 1.0],
+        ctrllimited=True,
+        forcerange=[-stall, stall],
+        forcelimited=True,
+    ).info = (
+        f"quadruped.builder: {motor}, voltage-limited DC motor, ctrl = voltage / bus voltage, "
+        "force = torque (N m) per physical leg"
+    )
 
 
 def _add_c(

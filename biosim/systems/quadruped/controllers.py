@@ -7,9 +7,10 @@ contact and leg state, never from a clock:
   steps (or its psi passes ``lift_off_psi_rad``, the Table 2 sweep end, which forces lift-off);
 * flight -> next stance at the touchdown of the other pair.
 
-Per leg role (every torque clipped to the per-leg motor model of the params: stall torques
+Per leg role (every torque limited by the per-leg motor model of the params: stall torques
 hip 80 and knee 100 N m, sized in :class:`QuadrupedParams`, on the torque-speed line of
-:func:`params.motor_torque_limits`, 40 rad/s no-load speed at the joint by default):
+:func:`params.motor_torque_limits`, 40 rad/s no-load speed at the joint by default; the
+line is MuJoCo's, see ``builder._add_motor``, the controller sets the drive voltage):
 
 * stance: the hip servoes body pitch (the stance hip is the only pitch actuator, as in
   Raibert's bound) and adds a backward-sweep thrust that grows with the speed deficit; the
@@ -22,9 +23,9 @@ hip 80 and knee 100 N m, sized in :class:`QuadrupedParams`, on the torque-speed 
   along the slope); the pair that lands next sets its C to ``touchdown_c_angle_rad``, the pair
   that just lifted off turns it to ``retract_c_angle_rad`` so that it clears the ground.
 
-The chord spring force -k_eff(psi) * appendage * compression is written every step through the
-``c_leg_stiffness_*`` actuators (ctrl = appendage * factor(psi) * cos^2 psi, see
-:func:`kinematics.slide_stiffness_factor`).
+The chord spring force -k_eff(psi) * appendage * compression is set every control period
+(``sim.ctrl_dt_s``, 2 ms in the configs) through the ``c_leg_stiffness_*`` actuators (ctrl =
+appendage * factor(psi) * cos^2 psi, see :func:`kinematics.slide_stiffness_factor`).
 """
 
 from __future__ import annotations
@@ -45,7 +46,6 @@ from biosim.systems.quadruped.params import (
     Angle,
     Factor,
     QuadrupedParams,
-    motor_torque_limits,
 )
 
 Gain = bounded(0.0, 1e6)  # N m/rad, N m s/rad, N m s/m per physical leg
@@ -154,14 +154,9 @@ class BoundConfig:
     swing: SwingGains = SwingGains()
 
 
-_STANCE_OF = {Phase.BACK_STANCE: 0, Phase.FRONT_STANCE: 1}
-# (landing group, retracted group) per phase; group 0 = back, 1 = front.
-_SWING_ROLES = {
-    Phase.BACK_STANCE: (None, 1),
-    Phase.FLIGHT_AFTER_BACK: (1, 0),
-    Phase.FRONT_STANCE: (None, 0),
-    Phase.FLIGHT_AFTER_FRONT: (0, 1),
-}
+# The pair that just lifted off (turns its C away), per phase; group 0 = back, 1 = front.
+_RETRACTED = (1, 0, 0, 1)
+_BODY = mujoco.mjtObj.mjOBJ_BODY
 
 
 class BoundingController:
@@ -169,6 +164,12 @@ class BoundingController:
 
     ctrl layout: per leg (builder order) hip, knee motors, then the chord springs. The same
     commands go to both legs of a spatial pair.
+
+    The step runs at every control period, so it is written for speed: ids, gains and
+    constants are resolved once here, the state is read through views bound at :meth:`reset`,
+    psi comes from the C's axis (no per-step arrays), the laws are inlined and the telemetry
+    arrays are views of one buffer filled once per step. ``test_quadruped_controller.py`` (tests/)
+    checks it against the same controller written plainly with the library functions.
     """
 
     def __init__(
@@ -181,173 +182,288 @@ class BoundingController:
         self.group = np.array([0 if names.GROUP_OF[leg] == "back" else 1 for leg in self.legs])
         p = params
         self.normal, self.tangent = kinematics.slope_frame(p.incline_rad)
-        self._hip_q = np.array([model.joint(names.hip(g)).qposadr[0] for g in self.legs])
-        self._hip_v = np.array([model.joint(names.hip(g)).dofadr[0] for g in self.legs])
-        self._knee_q = np.array([model.joint(names.knee(g)).qposadr[0] for g in self.legs])
-        self._knee_v = np.array([model.joint(names.knee(g)).dofadr[0] for g in self.legs])
-        self._s_q = np.array([model.joint(names.chord_slide(g)).qposadr[0] for g in self.legs])
-        self._s_v = np.array([model.joint(names.chord_slide(g)).dofadr[0] for g in self.legs])
-        self._rim = np.array([model.site(names.rim_site(g)).id for g in self.legs])
-        self._centre = np.array([model.site(names.centre_site(g)).id for g in self.legs])
-        act = lambda n: model.actuator(n).id  # noqa: E731
-        self._a_hip = np.array([act(names.hip_motor(g)) for g in self.legs])
-        self._a_knee = np.array([act(names.knee_motor(g)) for g in self.legs])
-        self._a_k = np.array([act(names.stiffness_actuator(g)) for g in self.legs])
-        # Contact groups: one per leg (rows 0..n_legs-1, builder order), then the body.
-        self._contact_reader = ContactReader(model, contact_groups(p, variant))
-        self._n_legs = len(self.legs)
+        legs = self.legs
+        n = self._n_legs = len(legs)
+        jnt = model.joint
+        self._hip_q = [int(jnt(names.hip(g)).qposadr[0]) for g in legs]
+        self._hip_v = [int(jnt(names.hip(g)).dofadr[0]) for g in legs]
+        self._knee_q = [int(jnt(names.knee(g)).qposadr[0]) for g in legs]
+        self._knee_v = [int(jnt(names.knee(g)).dofadr[0]) for g in legs]
+        self._s_v = [int(jnt(names.chord_slide(g)).dofadr[0]) for g in legs]
+        self._rim = [int(model.site(names.rim_site(g)).id) for g in legs]
+        self._centre = [int(model.site(names.centre_site(g)).id) for g in legs]
+        act = lambda name: int(model.actuator(name).id)  # noqa: E731
+        self._a_hip = [act(names.hip_motor(g)) for g in legs]
+        self._a_knee = [act(names.knee_motor(g)) for g in legs]
+        self._a_k = [act(names.stiffness_actuator(g)) for g in legs]
+        self._group_l = [int(g) for g in self.group]
+        self._group_legs = [[i for i in range(n) if self._group_l[i] == g] for g in (0, 1)]
+        # Contacts: a floor contact of any geom of a leg's contact group (its arc capsules)
+        # marks that leg's pair (ContactReader's rule: the geom that is not the ground).
+        reader = ContactReader(model, contact_groups(p, variant))  # rows: legs, then body
+        self._is_ground = [bool(x) for x in reader.is_ground]
+        self._pair_of_geom = [
+            self._group_l[int(r)] if 0 <= r < n else -1 for r in reader.geom_group
+        ]
         self._trunk = model.body(names.TRUNK).id
-        self._lever = p.link1_length_m + p.c_leg_radius_m  # hip to C centre at knee = 0
+        # psi (kinematics.contact_psi) from the C's own axis: the rim site is the C body's
+        # origin (the knee) and the centre site sits at -r along its z axis, so
+        # knee - (centre - r n) = r (z + n) and psi = atan2(z . t, z . n + 1), z the C body's
+        # z axis in the world (a column of xmat). Checked here on the compiled model.
+        r = p.c_leg_radius_m
+        self._c_body = [int(model.site_bodyid[i]) for i in self._rim]
+        for rim, centre, body in zip(self._rim, self._centre, self._c_body, strict=True):
+            if not (
+                int(model.site_bodyid[centre]) == body
+                and np.array_equal(model.site_pos[rim], [0.0, 0.0, 0.0])
+                and np.allclose(model.site_pos[centre], [0.0, 0.0, -r], rtol=0, atol=1e-12)
+            ):
+                raise ValueError("quadruped: the C sites are not where the controller reads psi")
+        self._frame = (*self.tangent.tolist(), *self.normal.tolist())
+        self._vel6 = np.zeros(6)
+        self._data = None
+        # Gains, resolved once (the clip of the appendage is applied to each set value).
+        sw = cfg.swing
+        clip = lambda a: min(max(a, p.appendage_min), p.appendage_max)  # noqa: E731
+        self._stance_gains = [
+            (
+                gn.pitch_ref_rad,
+                gn.pitch_kp_n_m_per_rad,
+                gn.pitch_kd_n_m_s_per_rad,
+                gn.hip_thrust_n_m,
+                gn.hip_thrust_per_speed_n_m_s_per_m,
+                gn.knee_kp_n_m_per_rad,
+                gn.knee_kd_n_m_s_per_rad,
+                gn.extend_c_angle_rad,
+                clip(gn.appendage_compression),
+                clip(gn.appendage_extension),
+            )
+            for gn in (cfg.back, cfg.front)
+        ]
+        self._swing_app = clip(sw.appendage)
+        self._swing_gains = (
+            sw.hip_kp_n_m_per_rad,
+            sw.hip_kd_n_m_s_per_rad,
+            sw.knee_kp_n_m_per_rad,
+            sw.knee_kd_n_m_s_per_rad,
+            sw.retract_c_angle_rad,
+            sw.touchdown_c_angle_rad,
+            self._swing_app,
+        )
+        self._leg_rows = list(
+            zip(
+                range(n),
+                self._group_l,
+                self._hip_q,
+                self._hip_v,
+                self._knee_q,
+                self._knee_v,
+                self._s_v,
+                self._a_hip,
+                self._a_knee,
+                self._a_k,
+                strict=True,
+            )
+        )
+        self._r_sin_td = p.c_leg_radius_m * math.sin(sw.touchdown_c_angle_rad)
+        self._w0 = p.joint_no_load_speed_rad_per_s
+        self._ideal = p.motor_model == "ideal"
+        self._consistent = p.stiffness_law == "consistent"
         self._hip_max = p.hip_torque_max_n_m
         self._knee_max = p.knee_torque_max_n_m
-        self._group_legs = [np.flatnonzero(self.group == g) for g in (0, 1)]
-        self._vel6 = np.zeros(6)
+        self._const = (
+            p.incline_rad,
+            cfg.debounce_steps,
+            cfg.lift_off_psi_rad,
+            cfg.target_speed_m_per_s,
+            cfg.speed_gain_s,
+            self._r_sin_td,
+            p.link1_length_m,
+            cfg.max_touchdown_angle_rad,
+            self._w0,
+            self._ideal,
+            self._consistent,
+            p.consistent_law_c if self._consistent else p.published_law_c,
+            p.published_law_psi0_rad,
+            p.leg_stiffness_n_per_m,
+            self._hip_max,
+            self._knee_max,
+        )
+        # Telemetry: views of one buffer, written by one assignment per step.
+        self._tel = np.zeros(2 + 3 * n + 4)
+        t = self._tel
+        self._psi = t[2 : 2 + n]
+        self._appendage = t[2 + n : 2 + 2 * n]
+        self._k_eff = t[2 + 2 * n : 2 + 3 * n]
+        self._touchdown_angle = t[2 + 3 * n : 4 + 3 * n]
+        self._contact = t[4 + 3 * n : 6 + 3 * n]
+        self._telemetry = {
+            "phase": t[0:1].reshape(()),
+            "psi_rad": self._psi,
+            "appendage": self._appendage,
+            "k_eff_n_per_m": self._k_eff,
+            "touchdown_angle_rad": self._touchdown_angle,
+            "foot_contact": self._contact,
+            "speed_m_per_s": t[1:2].reshape(()),
+        }
+
+    def _bind(self, data: mujoco.MjData) -> None:
+        """Views of ``data`` the step reads (valid for the life of ``data``)."""
+        self._data = data
+        self._qpos, self._qvel = data.qpos, data.qvel
+        self._xmat_trunk = data.xmat[self._trunk]
+        self._cvel_trunk = data.cvel[self._trunk]
+        ids = self._c_body
+        step = ids[1] - ids[0] if len(ids) > 1 else 1
+        xmat = data.xmat
+        if step > 0 and ids == list(range(ids[0], ids[0] + step * len(ids), step)):
+            # a view: per C, its z axis (column 2 of the row-major xmat)
+            self._z_axes = xmat[ids[0] : ids[-1] + 1 : step, 2::3]
+        else:
+            self._z_axes = None
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         self._ctrl = np.zeros(model.nu)
+        self._out = [0.0] * model.nu
         self.phase = Phase.FLIGHT_AFTER_FRONT
+        self._ph = int(self.phase)
         self._phase_start = float(data.time)
-        self._no_contact = np.zeros(2, dtype=int)
-        self._stance_time = np.full(2, self.cfg.stance_time_init_s)
-        self._psi = np.zeros(len(self.legs))
-        self._appendage = np.ones(len(self.legs))
-        self._k_eff = np.zeros(len(self.legs))
-        self._touchdown_angle = np.zeros(2)
-        self._contact = np.zeros(2, dtype=bool)
-        self._speed = 0.0
-
-    # -- observation -------------------------------------------------------------------
-    def _contacts(self, data: mujoco.MjData) -> np.ndarray:
-        """Ground contact per leg pair (back, front): any leg of the pair touches the floor."""
-        out = np.zeros(2, dtype=bool)
-        if data.ncon == 0:
-            return out
-        leg_contact = self._contact_reader.in_contact(data)[: self._n_legs]
-        out[self.group[leg_contact]] = True
-        return out
-
-    def _body_state(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float, float]:
-        """(pitch relative to the slope, pitch rate, speed along the slope)."""
-        R = data.xmat[self._trunk].reshape(3, 3)
-        pitch_abs = math.atan2(R[2, 0], R[0, 0])
-        # world angular velocity about -y of the trunk (cvel is (rot, lin) at the subtree COM)
-        rate = -float(data.cvel[self._trunk][1])
-        vel = self._vel6
-        mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY, self._trunk, vel, 0)
-        v = float(vel[3:] @ self.tangent)
-        return pitch_abs - self.params.incline_rad, rate, v
+        self._no_contact = [0, 0]
+        self._stance_time = [self.cfg.stance_time_init_s] * 2
+        self._td = [0.0, 0.0]
+        self._tel[:] = 0.0
+        self._appendage[:] = 1.0
+        self._bind(data)
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        cfg, p = self.cfg, self.params
-        contact = self._contacts(data)
-        self._contact = contact
-        theta, theta_rate, v = self._body_state(model, data)
-        self._speed = v
-        for i in range(len(self.legs)):
-            self._psi[i] = kinematics.contact_psi(
-                data.site_xpos[self._rim[i]],
-                data.site_xpos[self._centre[i]],
-                p.c_leg_radius_m,
-                self.normal,
-                self.tangent,
-            )
-        psi = self._psi.tolist()  # plain floats: np.mean on 1-2 elements costs more than the math
-        psi_group = np.array([sum(psi[j] for j in idx) / len(idx) for idx in self._group_legs])
-        self._update_phase(data, contact, psi_group)
-
-        stance = _STANCE_OF.get(self.phase)
-        _, retracted = _SWING_ROLES[self.phase]
-        sw = cfg.swing
-        hip_q, hip_v = data.qpos[self._hip_q], data.qvel[self._hip_v]
-        knee_q, knee_v = data.qpos[self._knee_q], data.qvel[self._knee_v]
-        s_v = data.qvel[self._s_v]
-        # Raibert foot placement: foot x_f ahead of the hip along the slope at touchdown.
-        t_s = (float(self._stance_time[0]) + float(self._stance_time[1])) / 2.0
-        x_f = v * t_s / 2.0 + cfg.speed_gain_s * (v - cfg.target_speed_m_per_s)
-        r, l1 = p.c_leg_radius_m, p.link1_length_m
-        alpha_td = sw.touchdown_c_angle_rad
-        sin_phi = (x_f - r * math.sin(alpha_td)) / l1
-        phi_td = math.asin(max(-1.0, min(1.0, sin_phi)))
-        phi_td = max(-cfg.max_touchdown_angle_rad, min(cfg.max_touchdown_angle_rad, phi_td))
-        for i in range(len(self.legs)):
-            g = self.group[i]
-            link1_abs = theta + hip_q[i]
-            if stance is not None and g == stance:
-                gains = cfg.back if g == 0 else cfg.front
-                thrust = gains.hip_thrust_n_m
-                thrust += gains.hip_thrust_per_speed_n_m_s_per_m * max(
-                    0.0, cfg.target_speed_m_per_s - v
-                )
-                tau_hip = -thrust + gains.pitch_kp_n_m_per_rad * (theta - gains.pitch_ref_rad)
-                tau_hip += gains.pitch_kd_n_m_s_per_rad * theta_rate
-                knee_ref = gains.extend_c_angle_rad - link1_abs
-                tau_knee = (
-                    gains.knee_kp_n_m_per_rad * (knee_ref - knee_q[i])
-                    - gains.knee_kd_n_m_s_per_rad * knee_v[i]
-                )
-                app = gains.appendage_compression if s_v[i] >= 0 else gains.appendage_extension
+        if data is not self._data:
+            self._bind(data)
+        (
+            incline,
+            debounce,
+            lift_off,
+            vdes,
+            speed_gain,
+            r_sin_td,
+            l1,
+            max_td,
+            w0,
+            ideal,
+            consistent,
+            law_c,
+            law_psi0,
+            k_leg,
+            hip_max,
+            knee_max,
+        ) = self._const
+        n = self._n_legs
+        atan2, cos = math.atan2, math.cos
+        # -- contacts, per pair (back, front)
+        c0 = c1 = False
+        if data.ncon:
+            ground, pair_of = self._is_ground, self._pair_of_geom
+            for a, b in data.contact.geom.tolist():  # the ncon contacts
+                if ground[a]:
+                    g = pair_of[b]
+                elif ground[b]:
+                    g = pair_of[a]
+                else:
+                    continue
+                if g == 0:
+                    c0 = True
+                elif g == 1:
+                    c1 = True
+        # -- body pitch relative to the slope, its rate, and every dot product of the step
+        xm = self._xmat_trunk
+        theta = atan2(xm[6], xm[0]) - incline
+        # world angular velocity about -y of the trunk (cvel is (rot, lin) at the subtree COM)
+        theta_rate = -float(self._cvel_trunk[1])
+        mujoco.mj_objectVelocity(model, data, _BODY, self._trunk, self._vel6, 0)
+        t0, t1, t2, n0, n1, n2 = self._frame
+        _, _, _, v0, v1, v2 = self._vel6.tolist()
+        v = v0 * t0 + v1 * t1 + v2 * t2  # along the slope
+        z_axes = self._z_axes if self._z_axes is not None else data.xmat[self._c_body][:, 2::3]
+        psi = [
+            atan2(z0 * t0 + z1 * t1 + z2 * t2, z0 * n0 + z1 * n1 + z2 * n2 + 1.0)
+            for z0, z1, z2 in z_axes.tolist()
+        ]
+        # -- phase switches ([cleg] Sec. 2.1): contact- and state-driven, never clocked
+        ph = self._ph
+        if ph == 0 or ph == 2:
+            st = ph >> 1
+            nc = 0 if (c1 if st else c0) else self._no_contact[st] + 1
+            self._no_contact[st] = nc
+            idx = self._group_legs[st]
+            acc = 0
+            for j in idx:
+                acc += psi[j]
+            if nc >= debounce or acc / len(idx) >= lift_off:
+                now = float(data.time)
+                self._stance_time[st] = now - self._phase_start
+                self._phase_start = now
+                ph += 1
+        elif c1 if ph == 1 else c0:  # the landing pair touches down
+            self._no_contact[1 if ph == 1 else 0] = 0
+            self._phase_start = float(data.time)
+            ph = (ph + 1) % 4
+        if ph != self._ph:
+            self._ph = ph
+            self.phase = Phase(ph)
+        stance = ph >> 1 if ph == 0 or ph == 2 else -1
+        retracted = _RETRACTED[ph]
+        # -- Raibert foot placement: foot x_f ahead of the hip along the slope at touchdown
+        t_s = (self._stance_time[0] + self._stance_time[1]) / 2.0
+        x_f = v * t_s / 2.0 + speed_gain * (v - vdes)
+        phi_td = math.asin(max(-1.0, min(1.0, (x_f - r_sin_td) / l1)))
+        phi_td = max(-max_td, min(max_td, phi_td))
+        # -- per leg
+        q, qd = self._qpos.tolist(), self._qvel.tolist()
+        out, td = self._out, self._td
+        apps, keffs = [0.0] * n, [0.0] * n
+        hkp, hkd, skp, skd, retract, alpha_td, swing_app = self._swing_gains
+        for i, g, iq_h, iv_h, iq_k, iv_k, iv_s, a_h, a_k, a_s in self._leg_rows:
+            hq, hv = q[iq_h], qd[iv_h]
+            kq, kv = q[iq_k], qd[iv_k]
+            if g == stance:
+                pref, pkp, pkd, th0, tps, kkp, kkd, ext, app_c, app_e = self._stance_gains[g]
+                thrust = th0
+                thrust += tps * max(0.0, vdes - v)
+                tau_hip = -thrust + pkp * (theta - pref)
+                tau_hip += pkd * theta_rate
+                tau_knee = kkp * (ext - (theta + hq) - kq) - kkd * kv
+                app = app_c if qd[iv_s] >= 0 else app_e
             else:
                 # Both pairs in the air servo link 1 to the placement angle; the landing pair
                 # sets its C for touchdown, the pair that just lifted off turns it away.
-                self._touchdown_angle[g] = phi_td
+                td[g] = phi_td
                 hip_ref = phi_td - theta
-                c_ref = sw.retract_c_angle_rad if g == retracted else alpha_td
-                knee_ref = c_ref - (theta + hip_ref)
-                tau_hip = (
-                    sw.hip_kp_n_m_per_rad * (hip_ref - hip_q[i])
-                    - sw.hip_kd_n_m_s_per_rad * hip_v[i]
-                )
-                tau_knee = (
-                    sw.knee_kp_n_m_per_rad * (knee_ref - knee_q[i])
-                    - sw.knee_kd_n_m_s_per_rad * knee_v[i]
-                )
-                app = sw.appendage
-            app = min(max(app, p.appendage_min), p.appendage_max)
-            self._appendage[i] = app
-            self._k_eff[i] = kinematics.effective_stiffness(p, self._psi[i], app)
-            lo, hi = motor_torque_limits(p, self._hip_max, float(hip_v[i]))
-            self._ctrl[self._a_hip[i]] = min(max(tau_hip, lo), hi)
-            lo, hi = motor_torque_limits(p, self._knee_max, float(knee_v[i]))
-            self._ctrl[self._a_knee[i]] = min(max(tau_knee, lo), hi)
-            self._ctrl[self._a_k[i]] = kinematics.slide_stiffness_factor(p, self._psi[i], app)
+                knee_ref = (retract if g == retracted else alpha_td) - (theta + hip_ref)
+                tau_hip = hkp * (hip_ref - hq) - hkd * hv
+                tau_knee = skp * (knee_ref - kq) - skd * kv
+                app = swing_app
+            ps = psi[i]
+            # the stiffness law (kinematics.stiffness_factor), inlined
+            f = cos(law_c * ps) if consistent else max(0.0, cos(law_c * (ps + law_psi0)))
+            apps[i] = app
+            keffs[i] = k_leg * app * f
+            c = cos(ps)
+            out[a_s] = app * f * c * c
+            # motors: the ideal source takes the torque; the DC motor (builder._add_motor) the
+            # drive voltage u that gives it at the current speed, MuJoCo applying the back-EMF
+            # and the current limit at every step (the line of params.motor_torque_limits)
+            if ideal:
+                out[a_h] = min(max(tau_hip, -hip_max), hip_max)
+                out[a_k] = min(max(tau_knee, -knee_max), knee_max)
+            else:
+                out[a_h] = min(max(tau_hip / hip_max + hv / w0, -1.0), 1.0)
+                out[a_k] = min(max(tau_knee / knee_max + kv / w0, -1.0), 1.0)
+        self._ctrl[:] = out
+        self._tel[:] = [float(ph), v, *psi, *apps, *keffs, td[0], td[1], float(c0), float(c1)]
         return self._ctrl
 
-    def _update_phase(
-        self, data: mujoco.MjData, contact: np.ndarray, psi_group: np.ndarray
-    ) -> bool:
-        cfg = self.cfg
-        ph = self.phase
-        stance = _STANCE_OF.get(ph)
-        new = None
-        if stance is not None:
-            self._no_contact[stance] = 0 if contact[stance] else self._no_contact[stance] + 1
-            if (
-                self._no_contact[stance] >= cfg.debounce_steps
-                or psi_group[stance] >= cfg.lift_off_psi_rad
-            ):
-                new = Phase(ph + 1)
-                self._stance_time[stance] = float(data.time) - self._phase_start
-        else:
-            lands = 1 if ph == Phase.FLIGHT_AFTER_BACK else 0
-            if contact[lands]:
-                new = Phase((ph + 1) % 4)
-                self._no_contact[lands] = 0
-        if new is None:
-            return False
-        self.phase = new
-        self._phase_start = float(data.time)
-        return True
-
     def telemetry(self) -> dict[str, float | np.ndarray]:
-        return {
-            "phase": float(self.phase),
-            "psi_rad": self._psi.copy(),
-            "appendage": self._appendage.copy(),
-            "k_eff_n_per_m": self._k_eff.copy(),
-            "touchdown_angle_rad": self._touchdown_angle.copy(),
-            "foot_contact": self._contact.astype(float),
-            "speed_m_per_s": self._speed,
-        }
+        """Controller state of the last step; views, valid until the next step."""
+        return self._telemetry
 
 
 def make_bound(

@@ -80,10 +80,11 @@ class QuadrupedParams:
             +-40 N m the knee saturates for 91 % of back stance and the bound does not exceed
             ~8.7 m in 10 s (README). ~100 N m peak at the joint is the class of motor that
             quadrupeds of this mass carry.
-        motor_model: ``torque_speed_line`` (default): every hip and knee torque is clipped to
+        motor_model: ``torque_speed_line`` (default): every hip and knee torque is limited to
             the line of a voltage-limited DC motor reflected through its gear, see
-            :func:`motor_torque_limits`; ``ideal``: the constant limits above only (the
-            torque source of earlier versions, kept for before/after comparisons).
+            :func:`motor_torque_limits`, which the model's motor actuators apply at every
+            physics step (``builder._add_motor``); ``ideal``: the constant limits above only
+            (the torque source of earlier versions, kept for before/after comparisons).
         motor_gear_ratio: N of the hip and knee actuators [C: a quasi-direct-drive actuator,
             a large-gap-diameter BLDC with one planetary stage; the MIT Mini Cheetah's
             actuator uses 6:1]. The joint torque limits above are its stall torques, so the
@@ -169,7 +170,9 @@ def motor_torque_limits(
     direction of motion (motoring) it gives at most tau_s (1 - |omega| / omega_0), nothing
     beyond omega_0; braking (torque against the motion, back-EMF helping) it is limited by its
     current, i.e. tau_s. tau_s is the joint stall torque (the hip/knee limit), omega_0 =
-    motor_no_load_speed / N. ``ideal``: +-tau_s at every speed.
+    motor_no_load_speed / N. ``ideal``: +-tau_s at every speed. The model's motor actuators
+    (``builder._add_motor``) reach exactly this range for |omega| <= omega_0; beyond omega_0
+    full drive voltage still brakes by tau_s (|omega| / omega_0 - 1), inside this range.
     """
     ts = stall_torque_n_m
     if params.motor_model == "ideal":

@@ -257,7 +257,7 @@ def _motor_peaks(run: RunData, joint: str) -> tuple[float, float]:
     legs = model_legs(run.config.variant)
     jname = names.hip if joint == "hip" else names.knee
     mname = names.hip_motor if joint == "hip" else names.knee_motor
-    torque = run.arrays["actuator_force"]  # = ctrl = torque per physical leg
+    torque = run.arrays["actuator_force"]  # motor force = torque per physical leg
     speed = np.stack([run.qvel_of(jname(leg)) for leg in legs], axis=1)
     tau = torque[:, [run.model.actuator(mname(leg)).id for leg in legs]]
     return float(np.abs(speed).max()), float((tau * speed).max())
@@ -275,7 +275,7 @@ def metrics(run: RunData) -> dict[str, Any]:
     cycles = complete_cycles(run)
     stances = stance_table(run)
     legs = model_legs(run.config.variant)
-    torque = run.arrays["actuator_force"]  # motor force = ctrl = torque per physical leg
+    torque = run.arrays["actuator_force"]  # motor force = torque per physical leg
     ids_hip = [run.model.actuator(names.hip_motor(leg)).id for leg in legs]
     ids_knee = [run.model.actuator(names.knee_motor(leg)).id for leg in legs]
     flight = np.isin(
@@ -587,7 +587,7 @@ SYSTEM = SystemEntry(
     },
     default_controller="bound",
     sim_defaults=SimConfig(
-        duration_s=10.0, timestep_s=1e-3, ctrl_dt_s=1e-3, integrator="implicitfast"
+        duration_s=10.0, timestep_s=1e-3, ctrl_dt_s=2e-3, integrator="implicitfast"
     ),
     camera=CameraConfig(
         mode="track", body=names.TRUNK, distance=3.0, azimuth_deg=90.0, elevation_deg=-5.0

@@ -170,14 +170,33 @@ def test_run_gates_pass_and_measure_what_they_claim(run4) -> None:
     assert {c["name"] for c in gates} >= {
         "table1_points",
         "table1_range_hip",
+        "table1_range_knee",
         "table1_range_ankle",
         "fixed_foot_reaction_balance",
         "paper_method_knee_force",
     }
     assert all(c["passed"] for c in gates), [c["name"] for c in gates if not c["passed"]]
-    # Ranges: the spline passes through the table, so it spans at least Table I's range.
+    # Ranges: the PCHIP passes through the table and never leaves its values in between, and
+    # the 4 ms samples hit every phase time, so each range is Table I's max - min (4 y).
     for col, table_range in (("hip", 42.41), ("knee", 52.81), ("ankle", 42.87)):
-        assert res["ranges"][col]["range_deg"] >= table_range - 1e-9
+        assert res["ranges"][col]["range_deg"] == pytest.approx(table_range, abs=1e-9)
+
+
+def test_spline_interpolant_overshoots_and_fails_the_knee_range_gate() -> None:
+    # The alternative interpolant is still offered; its knee overshoot (about 8 deg at 4 y)
+    # is what the knee range gate is there to catch.
+    cfg = resolve(
+        {
+            "system": "child",
+            "params": {"age_years": 4, "gait_interpolant": "spline"},
+            "sim": {"duration_s": 0.8, "timestep_s": 4e-3, "ctrl_dt_s": 4e-3},
+        }
+    )
+    out = run_experiment(cfg, write=False).metrics
+    assert out["results"]["table_points_max_error_deg"] < 1e-9  # still through every point
+    assert out["results"]["ranges"]["knee"]["range_deg"] > 52.81 * 1.05
+    row = next(c for c in out["paper_checks"] if c["name"] == "table1_range_knee")
+    assert row["kind"] == "gate" and row["passed"] is False
 
 
 def test_swing_knee_peak_is_newton_at_that_sample(run4) -> None:

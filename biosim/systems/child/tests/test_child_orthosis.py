@@ -43,12 +43,17 @@ def test_pulley_moment_arm_is_the_radius_over_the_knee_range() -> None:
         np.testing.assert_allclose(arm, [p.pulley_radius_m, -p.pulley_radius_m], atol=1e-9)
 
 
-def test_cable_tension_times_arm_is_the_healthy_knee_moment() -> None:
+@pytest.fixture(scope="module")
+def runs4():
     def run(variant: str):
         cfg = {"system": "child", "variant": variant, "params": {"age_years": 4}}
         return run_experiment(resolve(cfg | {"sim": {"duration_s": 0.3}}), write=False).run
 
-    healthy, orth = run("fixed_foot"), run("orthosis")
+    return run("fixed_foot"), run("orthosis")
+
+
+def test_cable_tension_times_arm_is_the_healthy_knee_moment(runs4) -> None:
+    healthy, orth = runs4
     knee = healthy.arrays["actuator_force"][
         :, healthy.model.actuator(names.motor("knee_angle_r")).id
     ]
@@ -61,3 +66,23 @@ def test_cable_tension_times_arm_is_the_healthy_knee_moment() -> None:
     assert abs(knee).max() > 1.0
     kd = orth.model.joint(names.knee("r")).dofadr[0]
     assert np.abs(orth.arrays["qfrc_residual"][:, kd]).max() < 1e-6
+
+
+def test_spool_rates_do_not_straddle_a_phase_time(runs4) -> None:
+    # The C1 trajectory's acceleration, so the knee moment and the spool position, jump at
+    # every phase time of either leg; a central difference across that jump would put
+    # jump / h^2 into the spool's acceleration. On a phase-time sample the spool acceleration
+    # must be the mean of its neighbours' (one on each side), up to the change over a sample.
+    orth = runs4[1]
+    m, t = orth.model, orth.time
+    va = [m.joint(names.spool_joint(c)).dofadr[0] for c in names.CABLES]
+    acc = orth.arrays["qacc"][:, va]
+    period = 0.8  # 4 y
+    percent = np.array([0.0, 5.0, 20.0, 40.0, 55.0, 66.5, 80.0, 93.5])
+    knots = np.concatenate([(percent / 100 + k) * period for k in (-0.5, 0.0, 0.5)])
+    on = [i for i in range(1, len(t) - 1) if np.min(np.abs(t[i] - knots)) < 1e-9]
+    assert len(on) >= 3  # 0.04 s (both legs), 0.132 s, 0.16 s, 0.24 s
+    scale = np.abs(acc).max()
+    for i in on:
+        mid = 0.5 * (acc[i - 1] + acc[i + 1])
+        assert np.all(np.abs(acc[i] - mid) <= 0.05 * scale), (t[i], acc[i - 1 : i + 2])

@@ -104,24 +104,44 @@ def push():
     return _quick("human_push.yaml")
 
 
+PUSH_GATES = ("feet_carry_the_weight", "zmp_inside_support", "no_fall_during_push",
+              "pelvis_recovered", "only_feet_touch")  # fmt: skip
+
+
 def test_push_recovery_gates_and_recorded_impulse(push) -> None:
+    # 50 N for 0.2 s forward at the pelvis: recovered without a fall.
     rows = _gates(push)
-    assert all(rows[g]["passed"] for g in STAND_GATES), rows
+    assert all(rows[g]["passed"] for g in PUSH_GATES), rows
+    assert "pelvis_height_kept" not in rows  # the quiet-standing band is not a push gate
+    r = push.metrics["results"]
+    assert r["pelvis_height_max_deviation_m"] > 0.005  # the push does move the body
     qa = push.run.arrays["qfrc_applied"]
     t = push.run.time
     dt = np.diff(t).mean()
-    assert qa[:, 0].sum() * dt == pytest.approx(5.0, rel=1e-6)  # 5 N s, recorded
+    assert qa[:, 0].sum() * dt == pytest.approx(10.0, rel=1e-6)  # 10 N s, recorded
     on = np.flatnonzero(qa[:, 0])
-    assert t[on[0]] == pytest.approx(1.0) and t[on[-1]] == pytest.approx(1.099)
+    assert t[on[0]] == pytest.approx(1.0) and t[on[-1]] == pytest.approx(1.199)
+    assert qa[on, 0] == pytest.approx(50.0)
     assert np.abs(qa[:, 1:]).max() == 0.0
 
 
-def test_push_of_20_n_s_is_survived_30_n_s_is_not() -> None:
-    rows = _gates(_quick("human_push.yaml", **{"controller.push_impulse_n_s": "20"}))
-    assert rows["only_feet_touch"]["passed"] and rows["feet_carry_the_weight"]["passed"]
-    assert rows["zmp_inside_support"]["passed"]
-    rows = _gates(_quick("human_push.yaml", **{"controller.push_impulse_n_s": "30"}))
+def test_push_limit_bracket_0_2_s() -> None:
+    # scripts/human_push_limit.py bisects the largest 0.2 s push survived: 137.5 N (README
+    # "Push"); a bracket with margin either side: 120 N is recovered, 160 N is a fall.
+    rows = _gates(_quick("human_push.yaml", **{"controller.push_impulse_n_s": "24"}))
+    assert all(rows[g]["passed"] for g in PUSH_GATES), rows
+    rows = _gates(_quick("human_push.yaml", **{"controller.push_impulse_n_s": "32"}))
+    assert not rows["no_fall_during_push"]["passed"]
     assert not rows["only_feet_touch"]["passed"]
+
+
+def test_zero_torque_baseline_falls_from_the_config_push(monkeypatch) -> None:
+    from biosim.systems.human.controllers import LqrStand
+
+    monkeypatch.setattr(LqrStand, "__call__", lambda self, m, d: np.zeros(m.nu))
+    rows = _gates(_quick("human_push.yaml"))
+    assert not rows["no_fall_during_push"]["passed"]
+    assert not rows["pelvis_recovered"]["passed"]
 
 
 def _quat_from_osim(tilt, lst, rot) -> np.ndarray:

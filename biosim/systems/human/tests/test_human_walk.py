@@ -10,9 +10,16 @@ import pytest
 from biosim.config import load_config
 from biosim.runner import run_experiment
 from biosim.systems.human import names
-from biosim.systems.human.walking import AssistedWalk, count_steps
+from biosim.systems.human.walking import (
+    FALL_HEIGHT_FRACTION,
+    MIN_SPEED_M_S,
+    MIN_STEPS,
+    AssistedWalk,
+    count_steps,
+)
 
 CONFIGS = Path(__file__).resolve().parents[4] / "configs"
+AIDS = (names.HARNESS, *(names.stabiliser(a) for a in ("y", "roll", "pitch", "yaw")))
 
 
 def _run(name: str, **over):
@@ -23,6 +30,49 @@ def _run(name: str, **over):
 
 def _gates(result) -> dict:
     return {row["name"]: row for row in result.checks}
+
+
+@pytest.fixture(scope="module")
+def walk():
+    """One run of ``configs/human_walk.yaml`` at its own duration (shared by the tests)."""
+    return _run("human_walk.yaml")
+
+
+def test_assisted_walk_passes_its_gates(walk) -> None:
+    rows = _gates(walk)
+    for name in ("walk_steps", "walk_mean_speed", "walk_pelvis_height", "walk_only_feet_touch"):
+        assert rows[name]["kind"] == "gate"
+        assert rows[name]["passed"], rows[name]
+    r = walk.metrics["results"]
+    assert r["steps"] >= MIN_STEPS
+    assert r["mean_speed_m_s"] >= MIN_SPEED_M_S
+    assert r["balance_kept"] and r["fall_time_s"] is None
+    assert r["pelvis_height_min_over_standing"] >= FALL_HEIGHT_FRACTION
+    assert r["non_foot_ground_force_max_n"] == 0.0
+    # the steps alternate and keep going to the end of the run (no stall after a few)
+    td = np.array(r["step_touchdowns_s"])
+    assert td[-1] > walk.run.time[-1] - 1.5
+    assert np.diff(td).max() < 1.5
+
+
+def test_aids_stay_within_limits_and_do_not_power_the_walk(walk) -> None:
+    r = walk.metrics["results"]
+    m = walk.run.model
+    # no aid acts on the forward pelvis DOF: the harness lifts, the stabiliser holds y and
+    # the rotations
+    for name in AIDS:
+        gear = m.actuator_gear[m.actuator(name).id]
+        assert gear[0] == 0.0
+    for name, st in r["aids"].items():
+        assert st["peak_torque_n_m"] <= st["limit"] + 1e-9, name
+    orth_pos = sum(o["positive_work_j"] for o in r["orthosis"].values())
+    stab_pos = sum(r["aids"][n]["positive_work_j"] for n in AIDS[1:])
+    assert stab_pos < 0.05 * orth_pos  # the legs do the work
+    assert abs(r["aids"][names.HARNESS]["net_work_j"]) < 0.05 * orth_pos
+    for s in names.SIDES:
+        for j in names.orthosis_joints(s):
+            limit = walk.run.params.torque_limit(j)
+            assert r["orthosis"][j]["peak_torque_n_m"] <= limit + 1e-9
 
 
 def test_harness_carries_the_stated_fraction_within_its_limit() -> None:

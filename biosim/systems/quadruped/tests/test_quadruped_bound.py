@@ -8,12 +8,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 
 from biosim.config import load_config
 from biosim.runner import run_experiment
-from biosim.systems.quadruped import names, system
+from biosim.systems.quadruped import kinematics, names, system
 from biosim.systems.quadruped.builder import legs as model_legs
 from biosim.systems.quadruped.controllers import Phase
 
@@ -78,6 +79,37 @@ def test_phase_sequence_is_contact_driven(variant: str) -> None:
         assert contact[sel, pair].mean() > STANCE_CONTACT_FRACTION
 
 
+def _psi_one_step_before(run, psi_recorded: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    """psi of the sites one physics step before each sample (the controller's view).
+
+    From each recorded state i - 1 (its qpos, qvel, ctrl) ``n_substeps - 1`` steps of
+    ``mj_step`` reach the state whose kinematics the last step of the period computes; the
+    solver's warm start is not recorded, so this matches the run to solver tolerance.
+    """
+    model = run.model
+    data = mujoco.MjData(model)
+    p = run.params
+    normal, tangent = kinematics.slope_frame(p.incline_rad)
+    legs = model_legs(run.config.variant)
+    sites = [(model.site(names.rim_site(g)).id, model.site(names.centre_site(g)).id) for g in legs]
+    out = np.empty_like(psi_recorded)
+    out[0] = psi_recorded[0]
+    for i in range(1, len(out)):
+        data.time = run.time[i - 1]
+        data.qpos[:] = run.arrays["qpos"][i - 1]
+        data.qvel[:] = run.arrays["qvel"][i - 1]
+        data.ctrl[:] = run.arrays["ctrl"][i - 1]
+        mujoco.mj_step(model, data, run.config.sim.n_substeps - 1)
+        mujoco.mj_kinematics(model, data)
+        out[i] = [
+            kinematics.contact_psi(
+                data.site_xpos[a], data.site_xpos[b], p.c_leg_radius_m, normal, tangent
+            )
+            for a, b in sites
+        ]
+    return out
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_spring_force_applied_follows_law_and_appendage(variant: str) -> None:
@@ -85,8 +117,8 @@ def test_spring_force_applied_follows_law_and_appendage(variant: str) -> None:
 
     Law (README): chord force -k cos(c psi) * appendage * chord compression per physical leg,
     chord compression = slide s cos(psi), so the slide force is -n k a cos(c psi) cos^2(psi) s
-    (n legs lumped per model leg). psi comes from the recorded sites (signal
-    ``psi_geometric_rad``, one step delayed as the controller sees it), s from qpos, the force
+    (n legs lumped per model leg). psi comes from the sites (signal ``psi_geometric_rad``,
+    one physics step delayed as the controller sees it), s from qpos, the force
     from ``actuator_force``; the appendage a
     must be the stance value the controller's rule gives (compression / extension by the sign
     of the slide velocity) or the swing value.
@@ -101,9 +133,13 @@ def test_spring_force_applied_follows_law_and_appendage(variant: str) -> None:
     ids = [run.model.actuator(names.stiffness_actuator(leg)).id for leg in legs]
     force = run.arrays["actuator_force"][:, ids]
     app = run.signal("appendage")
-    # The controller sees the site positions of the last mj_step's kinematics, i.e. of the
-    # previous recorded state (a one-step, 1 ms sensing delay); at t = 0 those of the start.
-    psi = np.concatenate([psi[:1], psi[:-1]])
+    # The controller sees the kinematics of the last physics step, i.e. of the state one
+    # timestep (1 ms) before the sample (at t = 0 that of the start). Rebuilt here: from
+    # recorded sample i - 1, the first n_substeps - 1 steps of its period under its ctrl.
+    if run.config.sim.n_substeps > 1:
+        psi = _psi_one_step_before(run, psi)
+    else:
+        psi = np.concatenate([psi[:1], psi[:-1]])
     law = -n * p.leg_stiffness_n_per_m * np.cos(p.consistent_law_c * psi) * np.cos(psi) ** 2
     # (the last sample is the end state under the last step's ctrl: no controller call)
     np.testing.assert_allclose(force[:-1], (law * app * s)[:-1], rtol=1e-9, atol=1e-9)

@@ -227,6 +227,46 @@ def test_motor_line_numbers() -> None:
 
 
 @pytest.mark.parametrize("variant", ["planar", "spatial"])
+@pytest.mark.parametrize("motor_model", ["torque_speed_line", "ideal"])
+def test_motor_actuators_apply_the_line_at_any_speed(variant: str, motor_model: str) -> None:
+    """The MuJoCo motor (builder._add_motor) reaches exactly the range of the line.
+
+    At joint speeds across +-1.2 omega_0, full positive and negative drive (ctrl +-1) give the
+    force range of :func:`motor_torque_limits` wherever |omega| <= omega_0 (1e-9 N m), and any
+    drive stays inside it; the force is per physical leg for the lumped planar legs too. The
+    ``ideal`` actuator takes the torque as ctrl.
+    """
+    p = QuadrupedParams(motor_model=motor_model)
+    model = build(p, variant).compile()
+    data = mujoco.MjData(model)
+    leg = "back" if variant == "planar" else "hl"
+    w0 = p.joint_no_load_speed_rad_per_s
+    for joint, motor, ts in (
+        (names.hip(leg), names.hip_motor(leg), p.hip_torque_max_n_m),
+        (names.knee(leg), names.knee_motor(leg), p.knee_torque_max_n_m),
+    ):
+        dof, act = model.joint(joint).dofadr[0], model.actuator(motor).id
+        full = 1.0 if motor_model == "torque_speed_line" else ts
+        for w in np.linspace(-1.2 * w0, 1.2 * w0, 25):
+            lo, hi = motor_torque_limits(p, ts, float(w))
+            data.qvel[:] = 0.0
+            data.qvel[dof] = w
+            forces = []
+            for u in np.linspace(-1.0, 1.0, 9):
+                data.ctrl[:] = 0.0
+                data.ctrl[act] = u * full
+                mujoco.mj_forward(model, data)
+                forces.append(float(data.actuator_force[act]))
+            assert min(forces) >= lo - 1e-9 and max(forces) <= hi + 1e-9
+            if abs(w) <= w0:
+                assert forces[0] == pytest.approx(lo, abs=1e-9)
+                assert forces[-1] == pytest.approx(hi, abs=1e-9)
+            # the joint sees the force times the lumped legs
+            n = 2.0 if variant == "planar" else 1.0
+            assert data.qfrc_actuator[dof] == pytest.approx(n * forces[-1], abs=1e-9)
+
+
+@pytest.mark.parametrize("variant", ["planar", "spatial"])
 def test_structure_and_mass(variant: str) -> None:
     """Table 2 masses; every actuator limited; one spring actuator per leg."""
     model = build(QuadrupedParams(), variant).compile()
