@@ -10,4 +10,4 @@ seed: 0
 params: {age_years: 7}
 controller: {name: table_playback}
 sim: {duration_s: 0.85, timestep_s: 2.5e-4, ctrl_dt_s: 2.5e-4, integrator: RK4}
-output: {video: false}
+output: {video: true}

@@ -9,4 +9,4 @@ seed: 0
 params: {age_years: 7}
 controller: {name: thigh_servo}
 sim: {duration_s: 2.55, timestep_s: 2.5e-4, ctrl_dt_s: 2.5e-4, integrator: RK4}
-output: {video: false}
+output: {video: true}

@@ -44,7 +44,9 @@ class PrescribedMotion(Protocol):
 
     :func:`biosim.core.loop.simulate` recognises it (by its ``prescribed_state`` method, a
     name no forward controller uses) and runs :func:`prescribe` instead of stepping the
-    physics.
+    physics. A motion may also define ``prescribed_states(model, times)`` returning the
+    states of all sample times at once, (n, nq), (n, nv), (n, nv), row i equal to
+    ``prescribed_state(model, times[i])``; the loop then asks for the whole run in one call.
     """
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
@@ -94,6 +96,7 @@ class JointTrajectoryMotion:
                 raise ValueError(f"prescribed motion: joint {name!r} is not a hinge or slide")
             self._qadr.append(int(model.jnt_qposadr[jid]))
             self._vadr.append(int(model.jnt_dofadr[jid]))
+        self._qadr, self._vadr = np.array(self._qadr, dtype=int), np.array(self._vadr, dtype=int)
         self._sign = np.ones(len(joints)) if sign is None else np.asarray(sign, dtype=float)
         if self._sign.shape != (len(joints),):
             raise ValueError(f"prescribed motion: sign needs {len(joints)} entries")
@@ -188,23 +191,34 @@ def joint_reactions(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndar
         about the body's origin (zero unless something other than gravity and contacts acts
         through the free joint, i.e. a residual force).
     """
-    world = np.zeros((model.njnt, 6))
-    body = np.zeros((model.njnt, 6))
-    for j in range(model.njnt):
-        b = int(model.jnt_bodyid[j])
-        root = int(model.body_rootid[b])
-        c = data.subtree_com[root]
-        torque_c, force = data.cfrc_int[b, :3], data.cfrc_int[b, 3:]
-        p = (
-            data.xanchor[j]
-            if int(model.jnt_type[j]) != int(mujoco.mjtJoint.mjJNT_FREE)
-            else data.xpos[b]
-        )
-        moment = torque_c + np.cross(c - p, force)
-        world[j, :3], world[j, 3:] = force, moment
-        R = data.xmat[b].reshape(3, 3)  # body -> world
-        body[j, :3], body[j, 3:] = R.T @ force, R.T @ moment
+    # All joints at once, with the per-joint arithmetic of a loop (the same bits): the
+    # cross product's products and differences written out, R^T f as a stacked matmul.
+    b = model.jnt_bodyid
+    c = data.subtree_com[model.body_rootid[b]]
+    wrench = data.cfrc_int[b]
+    torque_c, force = wrench[:, :3], np.ascontiguousarray(wrench[:, 3:])
+    free = model.jnt_type == int(mujoco.mjtJoint.mjJNT_FREE)
+    p = np.where(free[:, None], data.xpos[b], data.xanchor)
+    moment = torque_c + _cross_rows(c - p, force)
+    world = np.concatenate([force, moment], axis=1)
+    rot_t = data.xmat[b].reshape(-1, 3, 3).transpose(0, 2, 1)  # world -> body
+    body = np.concatenate(
+        [
+            np.matmul(rot_t, force[:, :, None])[:, :, 0],
+            np.matmul(rot_t, moment[:, :, None])[:, :, 0],
+        ],
+        axis=1,
+    )
     return world, body
+
+
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of (n, 3) arrays with ``np.cross``'s products and differences."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def finite_difference_motion(

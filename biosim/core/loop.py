@@ -12,7 +12,7 @@ import numpy as np
 from tqdm import tqdm
 
 from biosim.core.controller import Controller, HasTelemetry
-from biosim.core.inverse import PrescribedMotion, set_motion
+from biosim.core.inverse import PrescribedMotion
 from biosim.core.record import Recorder
 from biosim.core.schema import SimConfig
 from biosim.errors import SimulationDiverged
@@ -179,25 +179,40 @@ def prescribe(
     telemetry = motion.telemetry if isinstance(motion, HasTelemetry) else None
     n = sim.n_control_steps
     t0 = float(data.time)
+    wall0 = _time.perf_counter()
+    # A motion that can evaluate all sample times at once (``prescribed_states``, row i equal
+    # to ``prescribed_state(model, t_i)``) is asked once; t0 + i dt as in the loop below.
+    batch = getattr(motion, "prescribed_states", None)
+    states = batch(model, t0 + np.arange(n + 1) * sim.ctrl_dt_s) if callable(batch) else None
+    first_bad = -1  # the first sample of ``states`` with a non-finite entry (checked at once)
+    if states is not None:
+        finite = np.logical_and.reduce([np.isfinite(x).all(axis=1) for x in states])
+        first_bad = -1 if finite.all() else int(np.argmin(finite))
+    qpos_view, qvel_view, qacc_view = data.qpos, data.qvel, data.qacc
     bar = tqdm(total=n + 1, disable=not progress, unit="sample", file=sys.stderr, leave=False)
     diverged = None
-    wall0 = _time.perf_counter()
     i = 0
     try:
         for i in range(n + 1):  # noqa: B007 - i is read after the loop
             t = t0 + i * sim.ctrl_dt_s
-            qpos, qvel, qacc = motion.prescribed_state(model, t)
-            if not (
-                np.all(np.isfinite(qpos))
-                and np.all(np.isfinite(qvel))
-                and np.all(np.isfinite(qacc))
-            ):
+            if states is None:
+                qpos, qvel, qacc = motion.prescribed_state(model, t)
+                finite = (
+                    np.isfinite(qpos).all() and np.isfinite(qvel).all() and np.isfinite(qacc).all()
+                )
+            else:
+                qpos, qvel, qacc = states[0][i], states[1][i], states[2][i]
+                finite = i != first_bad
+            if not finite:
                 diverged = _diverged(
                     recorder, data, f"prescribed motion not finite at t = {t:.6g} s"
                 )
                 break
             data.time = t
-            set_motion(model, data, qpos, qvel, qacc)
+            # set_motion(model, data, qpos, qvel, qacc), inlined
+            qpos_view[:], qvel_view[:], qacc_view[:] = qpos, qvel, qacc
+            mujoco.mj_inverse(model, data)
+            mujoco.mj_rnePostConstraint(model, data)
             recorder.sample(data, telemetry)
             bar.update(1)
         else:

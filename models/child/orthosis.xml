@@ -137,12 +137,12 @@
   </worldbody>
 
   <tendon>
-    <spatial name="cable_flexion" width="0.0009" stiffness="1.45986e+06" rgba="0.8 0.8 0.2 1" springlength="0 0.194327">
+    <spatial name="cable_flexion" width="0.002" stiffness="1.45986e+06" rgba="0.8 0.8 0.2 1" springlength="0 0.194327">
       <site site="cable_flexion_start"/>
       <geom geom="orthosis_pulley" sidesite="cable_flexion_side"/>
       <site site="cable_flexion_end"/>
     </spatial>
-    <spatial name="cable_extension" width="0.0009" stiffness="2.43506e+06" rgba="0.8 0.8 0.2 1" springlength="0 0.116502">
+    <spatial name="cable_extension" width="0.002" stiffness="2.43506e+06" rgba="0.8 0.8 0.2 1" springlength="0 0.116502">
       <site site="cable_extension_start"/>
       <geom geom="orthosis_pulley" sidesite="cable_extension_side"/>
       <site site="cable_extension_end"/>

@@ -37,7 +37,7 @@
         <body name="absorber_piston" pos="0 0 -0.05">
           <inertial pos="0 0 0" mass="0.5" diaginertia="5e-05 5e-05 5e-05"/>
           <joint name="absorber_slide" type="slide" stiffness="20000" damping="3000"/>
-          <geom name="absorber_body" size="0.008 0.03" pos="0 0 -0.03" type="capsule" contype="0" conaffinity="0" rgba="0.3 0.3 0.3 1" mass="0"/>
+          <geom name="absorber_body" size="0.012 0.03" pos="0 0 -0.03" type="capsule" contype="0" conaffinity="0" rgba="0.85 0.2 0.2 1" mass="0"/>
         </body>
       </body>
     </body>

@@ -165,6 +165,37 @@ def load_gait_points(filename: str = "gait_loop_points.csv") -> np.ndarray:
     return np.array([[float(r.split(",")[c]) for c in cols] for r in rows[1:]])
 
 
+class _PeriodicSpline:
+    """A periodic ``CubicSpline`` at one point, as ``spline(x)`` computes it (the periodic
+    wrap, then scipy's compiled piecewise-polynomial evaluation, so the same bits) without
+    the per-call array handling of ``PPoly.__call__``."""
+
+    def __init__(self, spline: CubicSpline) -> None:
+        self._spline = spline
+        self._knots = np.ascontiguousarray(spline.x)
+        c = spline.c
+        self._coef = np.ascontiguousarray(c.reshape(c.shape[0], c.shape[1], -1))
+        self._x0 = float(self._knots[0])
+        self._period = float(self._knots[-1] - self._knots[0])
+        self._at = np.empty(1)
+        self._out = np.empty((1, self._coef.shape[2]))
+
+    def __call__(self, x: float) -> np.ndarray:
+        """(m,) value at x (a view of a buffer reused by the next call)."""
+        if _ppoly is None:  # pragma: no cover - other scipy layouts
+            return self._spline(x)
+        # PPoly's periodic wrap, in Python floats (the same IEEE operations as numpy's).
+        self._at[0] = self._x0 + (x - self._x0) % self._period
+        _ppoly.evaluate(self._coef, self._knots, self._at, 0, False, self._out)
+        return self._out[0]
+
+
+try:  # scipy's compiled evaluation behind PPoly.__call__
+    from scipy.interpolate import _ppoly
+except ImportError:  # pragma: no cover
+    _ppoly = None
+
+
 class GaitReference:
     """Smooth closed tip path through the 9 loop points, point k at t = k cycle / 9 [C].
 
@@ -206,6 +237,7 @@ class GaitReference:
         self._spline = CubicSpline(
             t, np.vstack([self.proximal, self.proximal[:1]]), bc_type="periodic"
         )
+        self._eval = _PeriodicSpline(self._spline)
 
     def posture(self, phi: np.ndarray) -> np.ndarray:
         """The passive-manifold pose with phi's proximal angles: (phi0, phi1, H (phi0, phi1))."""
@@ -215,7 +247,10 @@ class GaitReference:
 
     def pose(self, t: float) -> np.ndarray:
         """(5,) pose whose tip is the reference at time t."""
-        return self.posture(np.r_[self._spline(t % self.cycle_s), 0.0, 0.0, 0.0])
+        out = np.zeros(5)
+        out[:2] = self._eval(t % self.cycle_s)
+        out[2:] = self.H @ out[:2]  # self.posture(out) without its copy
+        return out
 
     def __call__(self, t: float) -> np.ndarray:
         return kinematics.forward(self.pose(t), self.links)
@@ -283,7 +318,7 @@ class _InputForceLaw:
         self.cfg = cfg
         self.params = params
         self._scratch = mujoco.MjData(model)
-        self._tendons = [model.tendon(t).id for t in names.INPUTS]
+        self._tendons = np.array([model.tendon(t).id for t in names.INPUTS])
         self._J = np.zeros((model.ntendon, model.nv))
         self._ctrl = np.zeros(model.nu)
         self._lo = model.actuator_ctrlrange[:, 0].copy()
@@ -323,7 +358,7 @@ class _InputForceLaw:
                 self._J, d.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind
             )
             moment = -self._J[self._tendons, :2].T  # generalised force per unit tension
-            self.feedforward = np.linalg.solve(moment, d.qfrc_inverse[:2])
+            self.feedforward = kinematics.solve2(moment, d.qfrc_inverse[:2])
             f = f + self.feedforward
         meas = data.ten_length[self._tendons]
         rate = data.ten_velocity[self._tendons]
@@ -343,6 +378,9 @@ class GaitTracker:
         self.law = _InputForceLaw(cfg.force, params, model)
         self.H = statics.distal_coupling(model)
         self.ref = GaitReference(self.points, cfg.cycle_s, self.links, self.H)
+        self._ik = kinematics.IKSolver(
+            self.links, cfg.ik_tolerance, cfg.ik_max_iterations, cfg.ik_damping_mm, self._posture
+        )
         pull_only = bool((model.actuator_ctrlrange[:, 0] >= 0.0).all())
         if cfg.timing == "pull_feasible" or (cfg.timing == "auto" and pull_only):
             pull_feasible_knots(model, self.ref, cfg.force.muscle_mass_g)
@@ -385,19 +423,11 @@ class GaitTracker:
         hit = self._cache.get(key)
         if hit is not None:
             return hit
-        p_ref = self.ref(t)
-        c = self.cfg
-        sol = kinematics.solve_ik(
-            p_ref,
-            self._warm,
-            self.links,
-            c.ik_tolerance,
-            c.ik_max_iterations,
-            c.ik_damping_mm,
-            self._posture,
-        )
+        p_ref = self._ik.forward(self.ref.pose(t))  # self.ref(t)
+        # kinematics.solve_ik(p_ref, warm, links, tolerance, max_iterations, damping, posture)
+        # and FK of its solution, the same bits (kinematics.IKSolver).
+        sol, tip = self._ik.solve(p_ref, self._warm)
         self._warm = sol.phi
-        tip = kinematics.forward(sol.phi, self.links)
         fork, ang = self._fork_of(tip)
         out = _Sample(p_ref, sol, tip, self.law.lengths(self._model, sol.phi), fork, ang)
         if len(self._cache) > 8:
@@ -445,7 +475,8 @@ class InputLengthTracker:
 
     l_ref,a(t) = l_rest,a - A_a (1 - cos 2 pi f t)/2 and the same for b, started later by
     phase_b / (2 pi f). The joint reference is the passive-equilibrium pose with those input
-    lengths (Newton on (phi0, phi1), distal joints on H (phi0, phi1)).
+    lengths (Newton on (phi0, phi1), distal joints on H (phi0, phi1)), solved once per
+    reference time and warm-started from the latest solution (:meth:`_reference`).
     """
 
     def __init__(
@@ -456,6 +487,13 @@ class InputLengthTracker:
         self.H = statics.distal_coupling(model)
         self._rest = self.law.lengths(model, np.zeros(model.nq))
         self._model = model
+        # Newton's central-difference probes: 1e-7 rad along phi_j with the distal joints on H.
+        self._probes = []
+        for j in range(2):
+            e = np.zeros(5)
+            e[j] = 1e-7
+            e[2:] = self.H[:, j] * 1e-7
+            self._probes.append(e)
 
     def lengths_ref(self, t: float) -> np.ndarray:
         c = self.cfg
@@ -472,10 +510,7 @@ class InputLengthTracker:
             if np.abs(res).max() < _LENGTH_NEWTON_TOL_MM:
                 break
             jac = np.empty((2, 2))
-            for j in range(2):
-                e = np.zeros(5)
-                e[j] = 1e-7
-                e[2:] = self.H[:, j] * 1e-7
+            for j, e in enumerate(self._probes):
                 jac[:, j] = (
                     self.law.lengths(self._model, phi + e) - self.law.lengths(self._model, phi - e)
                 ) / 2e-7
@@ -486,15 +521,32 @@ class InputLengthTracker:
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         h = self.cfg.fd_step_s
-        self._phi = [self._pose(self.lengths_ref(k * h), np.zeros(5)) for k in (-1, 0, 1)]
+        self._cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._warm = np.zeros(5)
+        self._phi = [self._reference(k * h)[1] for k in (-1, 0, 1)]
         self._t = 0.0
+
+    def _reference(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(input lengths, pose) of the reference at time t, cached by time: with fd_step_s
+        equal to ctrl_dt, the stencil t - h, t, t + h of one tick is t, t + h, t + 2 h of the
+        next, so each tick solves one new pose (warm-started from the latest one)."""
+        key = round(t * 1e9)
+        hit = self._cache.get(key)
+        if hit is None:
+            target = self.lengths_ref(t)
+            self._warm = self._pose(target, self._warm)
+            hit = (target, self._warm)
+            if len(self._cache) > 8:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = hit
+        return hit
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         t, h = float(data.time), self.cfg.fd_step_s
         self._t = t
-        targets = [self.lengths_ref(t + k * h) for k in (-1, 0, 1)]
-        self._phi = [self._pose(g, q) for g, q in zip(targets, self._phi, strict=True)]
-        return self.law(model, data, tuple(self._phi), tuple(targets), h)
+        refs = [self._reference(t + k * h) for k in (-1, 0, 1)]
+        self._phi = [phi for _, phi in refs]
+        return self.law(model, data, tuple(self._phi), tuple(g for g, _ in refs), h)
 
     def telemetry(self) -> dict[str, np.ndarray]:
         return {"input_length_ref_mm": self.lengths_ref(self._t), "phi_ref_rad": self._phi[1]}

@@ -118,6 +118,112 @@ def solve_ik(
     return IKResult(phi, k, err, err < tolerance)
 
 
+class IKSolver:
+    """:func:`solve_ik` for fixed links and settings, with the same arithmetic (the same
+    numpy operations on the same values, so the same bits) and less per-call overhead: the
+    links array, the damping term and the identity preallocated, FK(Phi) computed once per
+    iterate (the recursion evaluates it twice), and LAPACK's inverse called directly.
+    :meth:`solve` also returns FK of the solution, the predicted tip.
+    """
+
+    def __init__(
+        self,
+        links: Sequence[float],
+        tolerance: float = IK_TOLERANCE,
+        max_iterations: int = 50,
+        mu: float = 1e-3,
+        posture: Callable[[np.ndarray], np.ndarray] | None = None,
+    ) -> None:
+        self.links = links
+        self.tolerance = tolerance
+        self.max_iterations = max_iterations
+        self.mu = mu
+        self.posture = posture
+        self._ell = np.asarray(links, dtype=float)
+        self._damp = mu * mu * np.eye(3)
+        self._eye5 = np.eye(5)
+
+    def forward(self, phi: np.ndarray) -> np.ndarray:
+        """:func:`forward` (same operations)."""
+        c = phi[1:5].cumsum()  # np.cumsum without its dispatch
+        ell = self._ell
+        s = float(ell @ np.cos(c))
+        return np.array([math.sin(phi[0]) * s, float(ell @ np.sin(c)), math.cos(phi[0]) * s])
+
+    def jacobian(self, phi: np.ndarray) -> np.ndarray:
+        """:func:`jacobian` (same operations)."""
+        c = phi[1:5].cumsum()  # np.cumsum without its dispatch
+        ell = self._ell
+        ls, lc = ell * np.sin(c), ell * np.cos(c)
+        s_tail = ls[::-1].cumsum()[::-1]
+        c_tail = lc[::-1].cumsum()[::-1]
+        s0, c0 = math.sin(phi[0]), math.cos(phi[0])
+        J = np.empty((3, 5))
+        J[:, 0] = (c0 * c_tail[0], 0.0, -s0 * c_tail[0])
+        J[0, 1:] = -s0 * s_tail
+        J[1, 1:] = c_tail
+        J[2, 1:] = -c0 * s_tail
+        return J
+
+    def damped_pinv(self, J: np.ndarray) -> np.ndarray:
+        """:func:`damped_pinv` (same operations)."""
+        a = J @ J.T + self._damp
+        inv = None
+        if _lapack_inv is not None:
+            with np.errstate(all="ignore"):
+                inv = _lapack_inv(a, signature="d->d")
+        if inv is None or not np.isfinite(inv).all():
+            inv = np.linalg.inv(a)  # numpy's own checks (a singular matrix raises)
+        return J.T @ inv
+
+    def solve(self, p_ref: np.ndarray, phi_start: np.ndarray) -> tuple[IKResult, np.ndarray]:
+        """``(solve_ik(p_ref, phi_start, ...), FK(phi))``, bit for bit."""
+        phi = np.array(phi_start, dtype=float)
+        scale = max(_norm(p_ref), 1e-12)
+        tip = self.forward(phi)
+        res = p_ref - tip
+        err = _norm(res) / scale
+        tol, cap, posture = self.tolerance, self.max_iterations, self.posture
+        k = 0
+        while err >= tol and k < cap:
+            J = self.jacobian(phi)
+            Jp = self.damped_pinv(J)
+            step = Jp @ res
+            if posture is not None:
+                step += (self._eye5 - Jp @ J) @ (posture(phi) - phi)
+            moved = phi + step
+            phi = np.arctan2(np.sin(moved), np.cos(moved))
+            tip = self.forward(phi)
+            res = p_ref - tip
+            err = _norm(res) / scale
+            k += 1
+        return IKResult(phi, k, err, err < tol), tip
+
+
+def _norm(x: np.ndarray) -> float:
+    """``float(np.linalg.norm(x))`` of a 1-D float array (numpy computes sqrt(x . x))."""
+    return math.sqrt(float(x.dot(x)))
+
+
+def solve2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve(a, b)`` for a float matrix and vector: the same LAPACK call without
+    numpy's wrapper (numpy's own function where it would raise, a singular ``a``)."""
+    if _lapack_solve is not None:
+        with np.errstate(all="ignore"):
+            x = _lapack_solve(a, b, signature="dd->d")
+        if np.isfinite(x).all():
+            return x
+    return np.linalg.solve(a, b)
+
+
+try:  # the gufuncs behind np.linalg.inv and solve, without their wrappers (same LAPACK calls)
+    from numpy.linalg import _umath_linalg
+
+    _lapack_inv, _lapack_solve = _umath_linalg.inv, _umath_linalg.solve1
+except (ImportError, AttributeError):  # pragma: no cover - other numpy layouts
+    _lapack_inv = _lapack_solve = None
+
+
 # --- The reduced three-muscle fork ([centipede] Definition 4, Sec. 5.1; corrected, README) ---
 
 

@@ -202,9 +202,21 @@ def crossed_joints(m: Muscle) -> list[int]:
 def attachment_points(m: Muscle, params: CentipedeParams) -> tuple[np.ndarray, np.ndarray]:
     """World points (Eq. 3 frame, rest pose) of the muscle's proximal and distal ends.
 
+    ``params.muscle_placement`` picks the rule: ``lever`` (default, :func:`lever_points`) or
+    ``inside`` (:func:`inside_points`, the ends on or inside the capped envelopes).
+
     Returns:
         ``(proximal_point, distal_point)``; their difference is +-(r - q) of Appendix A.
     """
+    if params.muscle_placement == "inside":
+        return inside_points(params)[m.name].ends
+    return lever_points(m, params)
+
+
+def lever_points(m: Muscle, params: CentipedeParams) -> tuple[np.ndarray, np.ndarray]:
+    """The ``lever`` placement: the muscle's middle at the centre of its crossed joints, moved
+    ``attachment_offset_mm`` off the first crossed joint axis along a x u (module docstring);
+    lev.tr.a/b insert at ``input_insertion_mm``. ``(proximal_point, distal_point)``."""
     v = m.vector_leg_mm
     if m.name in ("lev.tr.a", "lev.tr.b"):
         lat, dors, dist = params.input_insertion_mm
@@ -375,3 +387,232 @@ def placement_residual(params: CentipedeParams) -> dict[str, float]:
         for seg, items in segment_ends(params).items()
         for site, p in items
     }
+
+
+# --- The ``inside`` placement (params.muscle_placement = "inside") ---------------------------
+#
+# The paper gives r - q only, so where a muscle sits is a choice [C]. ``inside`` translates
+# each muscle's rest vector v (direction and length kept exactly) so that both ends lie on or
+# inside the capped envelopes of its two segments (trunk box 4 x 1.5 x 3 mm, coxa sphere and
+# link capsules of radius envelope_max_radius_mm). Each envelope is convex, so for a muscle
+# with proximal end c the set of c with both ends inside is convex (c in E_p and c + w in
+# E_d); it is solved per muscle with scipy's SLSQP from fixed starts (deterministic):
+#
+# 1. If that set is not empty, the chosen c maximises the lever arm about the first crossed
+#    joint, keeping the sign of the ``lever`` placement's (a linear objective on a convex
+#    set): over-damping (Def. 2) grows with the lever arm, and the same sign keeps each
+#    spring's torque direction, so this is the inside placement closest in mechanics to the
+#    validated one (README "Muscle placement"). The inputs lev.tr.a/b instead take the inside
+#    placement nearest their stated insertion (input_insertion_mm), which lies outside the
+#    prefemur capsule (0.67 mm from its axis).
+# 2. If it is empty (the muscle is longer than its two envelopes allow), c minimises the
+#    larger of the two ends' distances outside their envelopes (the placement residual of
+#    that muscle), then maximises the lever arm among the c within 1e-9 mm of that optimum.
+#
+# The drawn envelopes are then sized from these ends by the same rule as for ``lever``
+# (:func:`envelopes`: just large enough, at most the caps), so the residual against the drawn
+# geoms equals the one solved here.
+
+#: Ends are placed this far inside their envelope (mm), so the solver's rounding leaves them
+#: on or inside it (outside_distance exactly 0).
+INSIDE_MARGIN_MM = 1e-7
+#: Among the minimax placements of a muscle that does not fit, the lever arm is maximised
+#: within this much (mm) of the optimal residual.
+MINIMAX_SLACK_MM = 1e-9
+#: The minimax step stops this deep inside (mm): enough to show that a muscle fits.
+_FITS_DEPTH_MM = -1e-5
+
+
+@dataclasses.dataclass(frozen=True)
+class Placement:
+    """One muscle under the ``inside`` placement.
+
+    Attributes:
+        ends: ``(proximal_point, distal_point)`` (Eq. 3 frame, rest pose, mm).
+        residual_mm: the larger of the two ends' distances outside their capped envelopes.
+        lever_arm_mm: u . (n x (b - o)) about the first crossed joint (u from proximal to
+            distal end b).
+        fits: both ends on or inside (``residual_mm`` = 0).
+    """
+
+    ends: tuple[np.ndarray, np.ndarray]
+    residual_mm: float
+    lever_arm_mm: float
+    fits: bool
+
+
+def segment_origin_z(params: CentipedeParams) -> dict[str, float]:
+    """z (Eq. 3 frame, mm) of each segment's body origin on the straight leg."""
+    z0 = dict(zip(names.SEGMENTS[1:], joint_z_mm(params)[1:], strict=True))
+    z0.update({TRUNK: 0.0, "coxa": 0.0})
+    return {k: float(v) for k, v in z0.items()}
+
+
+def capped_envelopes(params: CentipedeParams) -> dict[str, Envelope]:
+    """The largest drawn envelopes (body frames): trunk box at its caps (half-sizes 2.0,
+    0.75, 1.5 mm, distal face at the body wall z = 0), coxa sphere and link capsules of
+    radius ``envelope_max_radius_mm``. What the ``inside`` placement fits the ends into."""
+    cap = params.envelope_max_radius_mm
+    half_z = 0.5 * (TRUNK_WALL_Z_MM - TRUNK_INNER_Z_MM)
+    box = np.array([TRUNK_HALF_WIDTH_MM, TRUNK_MAX_HALF_HEIGHT_MM, half_z])
+    env = {
+        TRUNK: Envelope(
+            TRUNK, "box", np.array([0.0, 0.0, TRUNK_INNER_Z_MM + half_z]), box, 0.0, box
+        ),
+        "coxa": Envelope("coxa", "sphere", np.zeros(3), np.array([cap, 0.0, 0.0]), 0.0, np.array([cap, 0.0, 0.0])),
+    }
+    for seg, length in zip(names.SEGMENTS[1:], params.links_mm, strict=True):
+        env[seg] = Envelope(
+            seg, "capsule", np.zeros(3), np.array([cap, 0.0, 0.0]), float(length), np.array([cap, 0.0, 0.0])
+        )
+    return env
+
+
+def signed_distance(env: Envelope, p: np.ndarray) -> float:
+    """Signed distance (mm) of one point (body frame) from the envelope's surface: > 0
+    outside (then equal to :func:`outside_distance`), < 0 inside."""
+    if env.kind == "box":
+        q = np.abs(p - env.pos) - env.size
+        return float(np.linalg.norm(np.maximum(q, 0.0)) + min(q.max(), 0.0))
+    if env.kind == "sphere":
+        return float(np.linalg.norm(p - env.pos) - env.size[0])
+    return float(_axis_distance(np.atleast_2d(p), env.length)[0] - env.size[0])
+
+
+def _inside_constraints(env: Envelope, shift: np.ndarray, margin: float) -> list[dict]:
+    """SLSQP inequality constraints (>= 0) holding the point x + shift inside ``env``
+    shrunk by ``margin`` (x: the proximal end, Eq. 3 frame; shift includes the body origin).
+    Box: six linear faces; sphere/capsule: R^2 - d^2 (continuously differentiable)."""
+    if env.kind == "box":
+        lo = env.pos - env.size + margin
+        hi = env.pos + env.size - margin
+        return [
+            {"type": "ineq", "fun": lambda x: np.r_[x[:3] + shift - lo, hi - x[:3] - shift]},
+        ]
+    r2 = (env.size[0] - margin) ** 2
+    if env.kind == "sphere":
+        return [{"type": "ineq", "fun": lambda x: r2 - float(np.sum((x[:3] + shift) ** 2))}]
+
+    def capsule(x: np.ndarray) -> float:
+        p = x[:3] + shift
+        return r2 - float(np.sum((p - np.array([0.0, 0.0, np.clip(p[2], 0.0, env.length)])) ** 2))
+
+    return [{"type": "ineq", "fun": capsule}]
+
+
+def _first_axis(m: Muscle, params: CentipedeParams) -> tuple[np.ndarray, np.ndarray]:
+    """Axis n and a point o of the first joint the muscle crosses (Eq. 3 frame)."""
+    j = crossed_joints(m)[0]
+    n = np.array([0.0, 1.0, 0.0]) if j == 0 else np.array([-1.0, 0.0, 0.0])
+    return n, np.array([0.0, 0.0, float(joint_z_mm(params)[j])])
+
+
+def _solve_inside(m: Muscle, params: CentipedeParams) -> Placement:
+    from scipy.optimize import minimize  # scipy is a dependency; imported only when used
+
+    cap_env = capped_envelopes(params)
+    z0 = segment_origin_z(params)
+    env_p, env_d = cap_env[m.proximal], cap_env[m.distal]
+    sh_p = -np.array([0.0, 0.0, z0[m.proximal]])
+    lever_prox, lever_dist = lever_points(m, params)
+    w = lever_dist - lever_prox  # proximal -> distal: +-(r - q), kept exactly
+    sh_d = w - np.array([0.0, 0.0, z0[m.distal]])
+    u = w / np.linalg.norm(w)
+    n, o = _first_axis(m, params)
+
+    def lever(x: np.ndarray) -> float:
+        return float(u @ np.cross(n, x[:3] + w - o))
+
+    sign = 1.0 if lever(lever_prox) >= 0.0 else -1.0
+    is_input = m.name in ("lev.tr.a", "lev.tr.b")
+    insertion = lever_dist  # the stated insertion of the inputs (their distal end)
+
+    def centre(env: Envelope, z: float) -> np.ndarray:
+        return env.pos + np.array([0.0, 0.0, z + 0.5 * env.length])
+
+    mid = 0.5 * (centre(env_p, z0[m.proximal]) + centre(env_d, z0[m.distal]))
+    starts = [lever_prox, mid - 0.5 * w, centre(env_p, z0[m.proximal]), centre(env_d, z0[m.distal]) - w]
+
+    def residual(x: np.ndarray) -> float:
+        return max(
+            float(outside_distance(env_p, x[:3] + sh_p)[0]),
+            float(outside_distance(env_d, x[:3] + sh_d)[0]),
+        )
+
+    # Step 0: the least signed distance reachable (< 0: the muscle fits with room to spare).
+    c_minimax, t_signed = _minimax(env_p, sh_p, env_d, sh_d, starts)
+    if is_input and residual(lever_prox) == 0.0:
+        best = lever_prox
+    else:
+        if is_input:
+            obj = lambda x: float(np.sum((x[:3] + w - insertion) ** 2))  # noqa: E731
+        else:
+            obj = lambda x: -sign * lever(x)  # noqa: E731
+        cons = _inside_constraints(env_p, sh_p, INSIDE_MARGIN_MM) + _inside_constraints(
+            env_d, sh_d, INSIDE_MARGIN_MM
+        )
+        best, best_f = c_minimax, math.inf
+        for x0 in (c_minimax, *starts) if t_signed <= INSIDE_MARGIN_MM else ():
+            r = minimize(
+                obj, x0, method="SLSQP", constraints=cons, options={"ftol": 1e-14, "maxiter": 500}
+            )
+            if residual(r.x) == 0.0 and r.fun < best_f - 1e-12:
+                best, best_f = r.x[:3].copy(), float(r.fun)
+        if not math.isfinite(best_f):  # does not fit: the least residual, then the objective
+            best = _best_near_minimax(
+                env_p, sh_p, env_d, sh_d, c_minimax, lambda x: -sign * lever(x), residual
+            )
+    res = residual(best)
+    return Placement((best.copy(), best + w), res, lever(best), res == 0.0)
+
+
+def _minimax(env_p, sh_p, env_d, sh_d, starts) -> tuple[np.ndarray, float]:
+    """c minimising the larger signed distance of the two ends (epigraph form, SLSQP from
+    each start; the best kept). Returns ``(c, t)``; the placement residual is max(t, 0)."""
+    from scipy.optimize import minimize
+
+    def larger(x: np.ndarray) -> float:
+        return max(signed_distance(env_p, x[:3] + sh_p), signed_distance(env_d, x[:3] + sh_d))
+
+    cons = [
+        {"type": "ineq", "fun": lambda x: x[3] - signed_distance(env_p, x[:3] + sh_p)},
+        {"type": "ineq", "fun": lambda x: x[3] - signed_distance(env_d, x[:3] + sh_d)},
+    ]
+    best, best_t = None, math.inf
+    for x0 in starts:
+        r = minimize(
+            lambda x: x[3],
+            np.r_[x0, larger(x0)],
+            method="SLSQP",
+            constraints=cons,
+            bounds=[(None, None)] * 3 + [(_FITS_DEPTH_MM, None)],
+            options={"ftol": 1e-15, "maxiter": 1000},
+        )
+        t = larger(r.x)
+        if t < best_t - 1e-12:
+            best, best_t = r.x[:3].copy(), t
+        if best_t <= 0.5 * _FITS_DEPTH_MM:  # fits with room: no need to go deeper
+            break
+    return best, best_t
+
+
+def _best_near_minimax(env_p, sh_p, env_d, sh_d, c0, obj, residual) -> np.ndarray:
+    """A muscle that cannot fit: the best ``obj`` within MINIMAX_SLACK_MM of the minimax
+    residual at c0 (c0 itself if the solver finds nothing better)."""
+    from scipy.optimize import minimize
+
+    bound = residual(c0) + MINIMAX_SLACK_MM
+    cons = [
+        {"type": "ineq", "fun": lambda x: bound - outside_distance(env_p, x[:3] + sh_p)[0]},
+        {"type": "ineq", "fun": lambda x: bound - outside_distance(env_d, x[:3] + sh_d)[0]},
+    ]
+    r = minimize(obj, c0, method="SLSQP", constraints=cons, options={"ftol": 1e-15, "maxiter": 1000})
+    if residual(r.x) <= bound and r.fun <= obj(c0):
+        return r.x[:3].copy()
+    return c0
+
+
+@functools.lru_cache(maxsize=8)
+def inside_points(params: CentipedeParams) -> dict[str, Placement]:
+    """The ``inside`` placement of every muscle (see the comment above), by muscle name."""
+    return {m.name: _solve_inside(m, params) for m in load_muscles()}

@@ -8,7 +8,7 @@ The appendix muscle tables are data files, loaded by :mod:`biosim.systems.centip
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 from biosim.core.randomize import PerturbationScale
 from biosim.core.schema import Bool, bounded, params_dataclass
@@ -45,6 +45,13 @@ class CentipedeParams:
         attachment_offset_mm: distance of every passive muscle's line from the joint axis it
             crosses first (the lever arm), since the paper gives r - q but not q [C]; sets
             the joint-level damping ratio (see README).
+        muscle_placement: where each muscle's rest vector r - q sits (the paper gives r - q
+            only) [C]. ``lever`` (default; the validated mechanics): its middle at the centre
+            of the joints it crosses, ``attachment_offset_mm`` off the first crossed axis;
+            ends up to 1.6 mm outside the drawn limb. ``inside``: each vector translated so
+            that both ends lie on or inside the capped envelopes of its two segments, with
+            the largest lever arm (inputs: nearest ``input_insertion_mm``); 8 long muscles
+            cannot fit and keep their least residual. README "Muscle placement".
         input_insertion_mm: (lateral, dorsal, distal) offset of the lev.tr.a insertion on
             the prefemur; lev.tr.b mirrors the lateral part [C].
         max_tension: upper end of the input actuators' range (g mm/s^2).
@@ -88,6 +95,7 @@ class CentipedeParams:
     amplitude_w_mm: Length = 2.0
     gravity_mm_per_s2: bounded(0.0, 1e6) = 0.0
     attachment_offset_mm: bounded(1e-3, 100.0) = 1.0
+    muscle_placement: Literal["lever", "inside"] = "lever"
     input_insertion_mm: tuple[Offset, Offset, Offset] = (0.6, 0.3, 0.2)
     max_tension: bounded(1e-6, 1e12) = 600.0
     inputs_push: Bool = False

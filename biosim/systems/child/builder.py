@@ -256,7 +256,7 @@ def add_orthosis(spec: mujoco.MjSpec, p: ChildParams) -> None:
             name=cable,
             stiffness=k,
             springlength=[0.0, l0],
-            width=0.0009,
+            width=0.002,  # drawn 2 mm wide (the 1.4-1.75 mm cable is hard to see)
             rgba=[0.8, 0.8, 0.2, 1.0],
         )
         ten.info = f"child.builder: stainless cable d = {p.cable_d_m * 1e3:.3f} mm, k = E A / L0"
@@ -391,11 +391,11 @@ def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
         name="absorber_body",
         type=mujoco.mjtGeom.mjGEOM_CAPSULE,
         fromto=[0.0, 0.0, 0.0, 0.0, 0.0, -0.06],
-        size=[0.008, 0, 0],
+        size=[0.012, 0, 0],  # drawn wider than the shank so the stroke shows
         mass=0.0,
         contype=0,
         conaffinity=0,
-        rgba=[0.3, 0.3, 0.3, 1.0],
+        rgba=[0.85, 0.2, 0.2, 1.0],
     )
     cam = spec.add_equality(
         name=names.CAM,

@@ -100,6 +100,20 @@ class TablePlayback(JointTrajectoryMotion):
         qpos[self._qadr] += self._offset
         return qpos, qvel, qacc
 
+    def prescribed_states(
+        self, model: mujoco.MjModel, times: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`prescribed_state` at every time of ``times`` (n,) at once, as (n, nq),
+        (n, nv), (n, nv): row i is exactly ``prescribed_state(model, times[i])``."""
+        q, qd, qdd = self.playback.states(np.asarray(times, dtype=float))
+        n = len(q)
+        qpos, qvel, qacc = (np.tile(x, (n, 1)) for x in (self._qpos, self._qvel, self._qacc))
+        qpos[:, self._qadr] = self._sign * q
+        qvel[:, self._vadr] = self._sign * qd
+        qacc[:, self._vadr] = self._sign * qdd
+        qpos[:, self._qadr] += self._offset
+        return qpos, qvel, qacc
+
 
 #: ``table_playback`` on the ``free`` variant: the pelvis is held this far above its standing
 #: pose (m; choice: more than the 7 cm a 30 deg plantarflexed foot reaches below the sole).
@@ -142,6 +156,22 @@ class OrthosisSolve:
         self.tendons = np.array([model.tendon(c).id for c in names.CABLES])
         self.l0 = model.tendon_lengthspring[self.tendons, 1].copy()
         self.k = model.tendon_stiffness[self.tendons].copy()
+        # Where each cable's knee entry sits in MuJoCo's sparse tendon Jacobian (its sparsity
+        # is the model's, fixed); -1: the row has none.
+        self._arm_at = []
+        for t in self.tendons.tolist():
+            adr, nnz = int(model.ten_J_rowadr[t]), int(model.ten_J_rownnz[t])
+            hit = np.flatnonzero(model.ten_J_colind[adr : adr + nnz] == self.knee_dof)
+            self._arm_at.append(adr + int(hit[0]) if hit.size else -1)
+        self._column = np.zeros(len(self.tendons))
+
+    def _knee_arm_column(self, d: mujoco.MjData) -> np.ndarray:
+        """dL/dq_knee of the cables: ``tendon_jacobian(model, d)[tendons, knee_dof]`` read
+        from MuJoCo's sparse rows (the same stored values)."""
+        out = self._column
+        for r, k in enumerate(self._arm_at):
+            out[r] = d.ten_J[k] if k >= 0 else 0.0
+        return out
 
     def __call__(self, qpos: np.ndarray, qvel: np.ndarray, qacc: np.ndarray) -> tuple:
         """``(tension (2,), spool position (2,), knee moment tau)`` at one state."""
@@ -151,12 +181,39 @@ class OrthosisSolve:
         d.qvel[self.spool_v] = 0.0
         d.qacc[self.spool_v] = 0.0
         mujoco.mj_inverse(m, d)
-        length = d.ten_length[self.tendons].copy()  # L(q, s = 0)
+        length = d.ten_length[self.tendons]  # L(q, s = 0) (a copy: fancy indexing)
         # The knee's whole need: what mj_inverse asks of actuators plus what the cable
         # springs (the knee's only passive force) give at s = 0.
         tau = float(d.qfrc_inverse[self.knee_dof] + d.qfrc_passive[self.knee_dof])
-        arm = -tendon_jacobian(m, d)[self.tendons, self.knee_dof]
+        arm = -self._knee_arm_column(d)
         tension = np.where(np.sign(arm) == np.sign(tau), abs(tau) / np.abs(arm), 0.0)
+        return tension, self.l0 + tension / self.k - length, tau
+
+    def many(self, qpos: np.ndarray, qvel: np.ndarray, qacc: np.ndarray) -> tuple:
+        """:meth:`__call__` for states stacked by row (N, nq), (N, nv), (N, nv): ``mj_inverse``
+        per row, the tension law on all rows at once (the same element-wise operations, so
+        row i is ``self(qpos[i], qvel[i], qacc[i])`` exactly)."""
+        m, d = self.model, self.data
+        qpos, qvel, qacc = (np.array(x, dtype=float) for x in (qpos, qvel, qacc))
+        qpos[:, self.spool_q] = 0.0
+        qvel[:, self.spool_v] = 0.0
+        qacc[:, self.spool_v] = 0.0
+        n = len(qpos)
+        length, arm, tau = (
+            np.zeros((n, len(self.tendons))),
+            np.zeros((n, len(self.tendons))),
+            np.zeros(n),
+        )
+        for i in range(n):
+            d.qpos[:], d.qvel[:], d.qacc[:] = qpos[i], qvel[i], qacc[i]
+            mujoco.mj_inverse(m, d)
+            length[i] = d.ten_length[self.tendons]
+            tau[i] = d.qfrc_inverse[self.knee_dof] + d.qfrc_passive[self.knee_dof]
+            arm[i] = self._knee_arm_column(d)
+        arm = -arm
+        tension = np.where(
+            np.sign(arm) == np.sign(tau)[:, None], np.abs(tau)[:, None] / np.abs(arm), 0.0
+        )
         return tension, self.l0 + tension / self.k - length, tau
 
 
@@ -200,6 +257,46 @@ class OrthosisPlayback(TablePlayback):
 
     def prescribed_state(self, model, t):
         qpos, qvel, qacc = self._base(model, t)
+        self._spool_state(model, t, qpos, qvel, qacc)
+        return qpos, qvel, qacc
+
+    def prescribed_states(self, model, times):
+        """:meth:`prescribed_state` at every time of ``times`` at once (rows exactly equal):
+        the chain's playback for all times and stencil points in batched calls, the spool
+        solves row by row (:meth:`OrthosisSolve.many`), the differences on all rows at once;
+        samples within h of a phase time take the per-sample path."""
+        times = np.asarray(times, dtype=float)
+        h = SPOOL_FD_STEP_S
+        qpos, qvel, qacc = super().prescribed_states(model, times)
+        s_t = self.solve.many(qpos, qvel, qacc)[1]
+        s_m = self.solve.many(*super().prescribed_states(model, times - h))[1]
+        s_p = self.solve.many(*super().prescribed_states(model, times + h))[1]
+        vel = np.mean(((s_p - s_m) / (2.0 * h))[None], axis=0)
+        acc = np.mean(((s_p - 2.0 * s_t + s_m) / h**2)[None], axis=0)
+        plain = np.flatnonzero(np.abs(self.knot_offsets_s(times)) > h)
+        q, v = self.solve.spool_q, self.solve.spool_v
+        qpos[plain[:, None], q] = s_t[plain]
+        qvel[plain[:, None], v] = vel[plain]
+        qacc[plain[:, None], v] = acc[plain]
+        for i in np.setdiff1d(np.arange(len(times)), plain).tolist():
+            self._spool_state(model, float(times[i]), qpos[i], qvel[i], qacc[i])
+        return qpos, qvel, qacc
+
+    def knot_offsets_s(self, times: np.ndarray) -> np.ndarray:
+        """:meth:`knot_offset_s` of every time of ``times`` (the same operations)."""
+        times = np.asarray(times, dtype=float)[:, None]
+        best = np.full(len(times), math.inf)
+        rows = np.arange(len(times))
+        for traj in (self.playback.right, self.playback.left):
+            period = traj.period_s
+            f = traj.table.percent / 100.0 - traj.phase_shift
+            d = times - period * (f + np.round(times / period - f))
+            d = d[rows, np.argmin(np.abs(d), axis=1)]
+            best = np.where(np.abs(d) < np.abs(best), d, best)
+        return best
+
+    def _spool_state(self, model, t, qpos, qvel, qacc) -> None:
+        """Write the spools' position, rate and acceleration at t into the chain's state."""
         h = SPOOL_FD_STEP_S
 
         def spool(tt: float) -> np.ndarray:
@@ -220,7 +317,6 @@ class OrthosisPlayback(TablePlayback):
         qpos[self.solve.spool_q] = s_t
         qvel[self.solve.spool_v] = np.mean(vel, axis=0)
         qacc[self.solve.spool_v] = np.mean(acc, axis=0)
-        return qpos, qvel, qacc
 
 
 class RigPlayback(JointTrajectoryMotion):

@@ -92,6 +92,18 @@ class Playback:
         """The six driven joints: right hip, knee, ankle, then left."""
         return (*names.sagittal("r"), *names.sagittal("l"))
 
+    def states(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(q, qd, qdd)``, each (n, 6), at the n ``times`` at once: row i is exactly
+        ``self(times[i])`` (the same element-wise arithmetic, one spline call per leg)."""
+        qr, vr, ar = self.right.evaluate(times)
+        ql, vl, al = self.left.evaluate(times)
+        s = np.concatenate([self.sign, self.sign])
+        return (
+            s * np.concatenate([qr, ql], axis=1),
+            s * np.concatenate([vr, vl], axis=1),
+            s * np.concatenate([ar, al], axis=1),
+        )
+
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(q, qd, qdd)`` (rad) of :attr:`joints` at time ``t``, model signs."""
         qr, vr, ar = self.right.evaluate(t)

@@ -233,10 +233,12 @@ def paper_method_error(run: RunData) -> dict[str, float]:
     rec = a["joint_reaction_world"][:, :, :3]
     jid = np.array([m.joint(j).id for j in names.JOINTS])
     worst = np.zeros(16)
-    for i in range(0, len(run.time), PAPER_METHOD_STRIDE):
-        f, _ = dynamics.connection_wrenches(
-            chain, a["qpos"][i, qadr], a["qvel"][i, vadr], a["qacc"][i, vadr]
-        )
+    rows = np.arange(0, len(run.time), PAPER_METHOD_STRIDE)
+    # All sampled states at once (each one's result equal to connection_wrenches' to the bit).
+    forces, _ = dynamics.connection_wrenches_many(
+        chain, a["qpos"][rows][:, qadr], a["qvel"][rows][:, vadr], a["qacc"][rows][:, vadr]
+    )
+    for i, f in zip(rows.tolist(), forces, strict=True):
         worst = np.maximum(worst, np.linalg.norm(f - rec[i, jid], axis=1))
     peak = np.linalg.norm(rec[:, jid], axis=2).max(axis=0)
     k, ij = names.LETTERS.index(KNEE_JOINT), names.LETTERS.index(I_JOINT)
@@ -951,8 +953,10 @@ SYSTEM = SystemEntry(
     },
     default_controller="table_playback",
     sim_defaults=SimConfig(duration_s=1.6, timestep_s=2.5e-4, ctrl_dt_s=2.5e-4, integrator="RK4"),
+    # Side view (from the right, looking along +y) of both legs, the orthosis pulley and
+    # cables on the right knee and the prosthesis's absorber.
     camera=CameraConfig(
-        mode="fixed", distance=2.0, azimuth_deg=60.0, elevation_deg=-10.0, lookat=(-0.1, 0.0, 0.4)
+        mode="fixed", distance=1.5, azimuth_deg=90.0, elevation_deg=-5.0, lookat=(0.0, 0.0, 0.4)
     ),
     signals=signals,
     metrics=metrics,

@@ -164,6 +164,55 @@ def static_equilibrium(model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray
     return q
 
 
+def standing_lqr_gain(
+    model: mujoco.MjModel, q: np.ndarray, ctrl: np.ndarray, cfg: LqrStandConfig
+) -> np.ndarray:
+    """Discrete LQR gain ``(nu, 2 nv)`` of the whole body standing on its feet at rest in
+    ``q`` under ``ctrl``, for one physics step (``mjd_transitionFD`` over ``opt.timestep``).
+
+    Costs (``cfg``'s weights, normalised units): the horizontal offset of the whole-body COM
+    from the mid-point of the two feet's COMs, the leg and upper-body joint angles, every
+    velocity, and each torque as a fraction of its actuator's limit (servos scaled by
+    ``upper_torque_weight``). Any config with those six weights will do (the squat's too).
+    """
+    nv, nu = model.nv, model.nu
+    lim = model.actuator_ctrlrange[:, 1]
+    work = mujoco.MjData(model)
+    work.qpos[:] = q
+    work.ctrl[:] = ctrl
+    mujoco.mj_forward(model, work)
+    a = np.zeros((2 * nv, 2 * nv))
+    b = np.zeros((2 * nv, nu))
+    # Joint limits are unilateral: at a joint sitting on its limit a centred difference
+    # linearises half the limit's constraint stiffness as if it were a spring both ways
+    # (README "Standing: diagnosis"). The linearisation runs with limits disabled.
+    lin = copy.copy(model)
+    lin.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    mujoco.mjd_transitionFD(lin, work, FD_EPS, True, a, b, None, None)
+    # COM offset from the mid-point of the two feet (horizontal).
+    jc = np.zeros((3, nv))
+    mujoco.mj_jacSubtreeCom(model, work, jc, model.body(names.ROOT).id)
+    jf = np.zeros((3, nv))
+    for s in names.SIDES:
+        jp = np.zeros((3, nv))
+        mujoco.mj_jacBodyCom(model, work, jp, None, model.body(names.body("foot", s)).id)
+        jf += 0.5 * jp
+    jb = (jc - jf)[:2]
+    qpos_cost = cfg.com_weight * jb.T @ jb
+    legs = set(names.leg_joints("r") + names.leg_joints("l"))
+    for j in names.JOINTS:
+        d = model.joint(j).dofadr[0]
+        qpos_cost[d, d] += cfg.leg_joint_weight if j in legs else cfg.upper_joint_weight
+    qpos_cost[:6, :6] += np.eye(6) * 1e-3  # regularise the free joint
+    q_cost = scipy.linalg.block_diag(qpos_cost, cfg.velocity_weight * np.eye(nv))
+    r_diag = cfg.torque_weight / lim**2
+    upper = np.array([model.actuator(i).name.startswith("servo_") for i in range(nu)])
+    r_diag[upper] *= cfg.upper_torque_weight
+    r_cost = np.diag(r_diag)
+    p = scipy.linalg.solve_discrete_are(a, b, q_cost, r_cost)
+    return np.linalg.solve(r_cost + b.T @ p @ b, b.T @ p @ a)
+
+
 class LqrStand:
     """Whole-body LQR around the upright equilibrium (module docstring)."""
 
@@ -191,48 +240,8 @@ class LqrStand:
         ctrl0, _ = actuator_solution(model, work)
         self.ctrl0 = np.clip(ctrl0, -self._lim, self._lim)
         self.q0 = q0
-        nv, nu = model.nv, model.nu
-        work.ctrl[:] = self.ctrl0
-        mujoco.mj_forward(model, work)
-        a = np.zeros((2 * nv, 2 * nv))
-        b = np.zeros((2 * nv, nu))
-        # Joint limits are unilateral: at a joint sitting on its limit a centred difference
-        # linearises half the limit's constraint stiffness as if it were a spring both ways
-        # (README "Standing: diagnosis"). The linearisation runs with limits disabled.
-        lin = copy.copy(model)
-        lin.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
-        mujoco.mjd_transitionFD(lin, work, FD_EPS, True, a, b, None, None)
-        # COM offset from the mid-point of the two feet (horizontal).
-        jc = np.zeros((3, nv))
-        mujoco.mj_jacSubtreeCom(model, work, jc, model.body(names.ROOT).id)
-        jf = np.zeros((3, nv))
-        for s in names.SIDES:
-            jp = np.zeros((3, nv))
-            mujoco.mj_jacBodyCom(model, work, jp, None, model.body(names.body("foot", s)).id)
-            jf += 0.5 * jp
-        jb = (jc - jf)[:2]
-        qpos_cost = cfg.com_weight * jb.T @ jb
-        for j in names.JOINTS:
-            w = (
-                cfg.leg_joint_weight
-                if j in names.leg_joints("r") + names.leg_joints("l")
-                else (cfg.upper_joint_weight)
-            )
-            d = model.joint(j).dofadr[0]
-            qpos_cost[d, d] += w
-        qpos_cost[:6, :6] += np.eye(6) * 1e-3  # regularise the free joint
-        q_cost = np.block(
-            [
-                [qpos_cost, np.zeros((nv, nv))],
-                [np.zeros((nv, nv)), cfg.velocity_weight * np.eye(nv)],
-            ]
-        )
-        r_diag = cfg.torque_weight / self._lim**2
-        upper = np.array([model.actuator(i).name.startswith("servo_") for i in range(nu)])
-        r_diag[upper] *= cfg.upper_torque_weight
-        r_cost = np.diag(r_diag)
-        p = scipy.linalg.solve_discrete_are(a, b, q_cost, r_cost)
-        self.gain = np.linalg.solve(r_cost + b.T @ p @ b, b.T @ p @ a)
+        nv = model.nv
+        self.gain = standing_lqr_gain(model, q0, self.ctrl0, cfg)
         self._dq = np.zeros(nv)
         self._x = np.zeros(2 * nv)
         self._offset = np.zeros(nv)  # initial pose - equilibrium, faded out over settle_s

@@ -15,6 +15,7 @@ from biosim.core.plots import Panel, time_series_png
 from biosim.core.randomize import perturbed
 from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
+from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.human import names, opensim, squat, walking
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
@@ -215,6 +216,24 @@ def metrics(run: RunData) -> dict[str, Any]:
     return _stand_metrics(run)
 
 
+#: Controllers whose discrete LQR is designed for one physics step (``mjd_transitionFD`` over
+#: ``opt.timestep``): held over several steps the gain no longer fits (README "Squat").
+ONE_STEP_LQR = ("lqr_stand", "squat")
+
+
+def check_config(cfg: Any) -> None:
+    """A one-step LQR controller needs ``sim.ctrl_dt_s`` equal to ``sim.timestep_s``."""
+    if cfg.controller_name in ONE_STEP_LQR and not math.isclose(
+        cfg.sim.ctrl_dt_s, cfg.sim.timestep_s, rel_tol=1e-9
+    ):
+        raise ConfigError(
+            "sim.ctrl_dt_s",
+            cfg.sim.ctrl_dt_s,
+            f"equal to sim.timestep_s={cfg.sim.timestep_s:g}: controller "
+            f"{cfg.controller_name} is a discrete LQR designed for one physics step",
+        )
+
+
 def _is_stand(cfg: Any) -> bool:
     return cfg.controller_name == "lqr_stand" and cfg.params.floor_contact
 
@@ -411,6 +430,7 @@ SYSTEM = SystemEntry(
     metrics=metrics,
     paper_checks=PAPER_CHECKS + walking.WALK_CHECKS + squat.SQUAT_CHECKS,
     plots=plots,
+    check_config=check_config,
     extras=opensim.export,
     contact_groups=contact_groups,
     compare_signals=("hip_flexion_r", "knee_angle_r", "ankle_angle_r"),

@@ -27,6 +27,27 @@ measured foot contact.
   (``pelvis_kp``/``pelvis_kd``, weighted by each foot's share of the normal force).
 * Hip adduction and rotation: PD to 0. Every torque is clipped to the motor's limit. The AFO
   (ankle, subtalar, MTP) stays passive.
+* **Balance for free walking** (off unless configured; ``configs/human_walk_free.yaml``).
+  The passive AFO makes the stance foot nearly a point foot (subtalar spring 57 N m/rad
+  against a gravity stiffness of about m g L = 560 N m/rad), so the COM moves as a linear
+  inverted pendulum on the stance ankle, ``omega = sqrt(g / z_com)``, capture point
+  ``xi = com + v / omega``. (a) Weight shift (``shift_*``): while standing both hip
+  adductions tilt the legs and drive the COM toward the first stance ankle (PD on the COM's
+  lateral position, ramped over ``shift_s``); the first swing lifts off once the lateral
+  capture point is within ``shift_inset_m`` of the stance ankle, so the COM still moves
+  toward the stance foot, turns, and falls back toward the swing foot. (b) Frontal foot
+  placement (``cp_placement``): the swing-hip adduction places the swing ankle
+  ``cp_offset_m`` outward of the capture point predicted to the end of the swing,
+  ``p + (xi - p) exp(omega tau)``, with the pivot ``p`` the stance ankle or the measured ZMP
+  (``cp_pivot``). (c) Sagittal foot placement (``cp_sagittal``): the swing hip flexion
+  places the ankle behind the predicted capture point by the steady-gait offset
+  ``v_target T / (exp(omega T) - 1)`` (+ ``cp_back_m``; it replaces the speed feedback
+  ``placement_gain_s``); with ``swing_ik`` the swing hip and knee follow a two-link inverse
+  kinematics of an ankle path to that point (a lift of ``swing_height_m``) instead of the
+  [perry] curves, so the foot does not overshoot the placement in mid-swing. (d) Optional
+  double support after each touchdown (``ds_max_s``): the weight shift repeated over the new
+  stance foot before the next lift-off. ``touchdown_ahead`` false lets a swing end with the
+  foot behind the stance foot (a backward catch step).
 * **Upper body (20 servos).** PD to the standing posture (``lqr_stand``'s: elbows 10 deg),
   the lumbar extension to ``trunk_lean_deg`` forward while walking.
 * **Body-weight-support harness** (``params.walk_aids``). One vertical force motor on the
@@ -126,6 +147,36 @@ class AssistedWalkConfig:
             body-weight-support setting).
         stab_lateral_kp_n_per_m, stab_lateral_kd_n_s_per_m: stabiliser on pelvis y.
         stab_rot_kp_n_m_per_rad, stab_rot_kd_n_m_s_per_rad: stabiliser on roll/pitch/yaw.
+        shift_s: duration of the ramp of the weight shift's COM target from its start to
+            the first stance ankle (the first swing waits at most ``start_s + shift_s``).
+        shift_inset_m: the first swing lifts off once the lateral capture point is within
+            this distance medial of the stance ankle.
+        shift_kp_per_s2, shift_kd_per_s: COM lateral PD of the weight shift (an acceleration
+            per m and per m/s, applied by both hip adductions; 0: no weight shift).
+        cp_placement: frontal capture-point placement of the swing ankle by the swing-hip
+            adduction.
+        cp_offset_m: the swing ankle lands this far outward of the predicted capture point.
+        step_width_min_m, step_width_max_m: limits of the lateral step (from the stance
+            ankle).
+        placement_kp_n_m_per_m: swing-hip adduction torque per m of lateral ankle error.
+        cp_sagittal: sagittal capture-point placement by the swing-hip flexion (instead of
+            ``hip_scale`` and ``placement_gain_s``).
+        clearance_end_phase: the clearance half-sine ends at this swing phase (1: over the
+            whole swing), so the hip reaches its placement before touchdown; with
+            ``swing_ik`` the ankle path reaches the placement at this phase.
+        step_length_min_m, step_length_max_m: limits of the sagittal step (from the stance
+            ankle; negative: a step behind it).
+        ds_max_s: longest double support after a touchdown, waiting for the weight shift
+            over the new stance foot (0: the next swing starts at the touchdown).
+        cp_back_m: extra distance of the sagittal placement behind the capture point.
+        touchdown_ahead: a touchdown needs the swing ankle ahead of the stance ankle.
+        cp_pivot: pivot of the capture-point prediction, the stance ``"ankle"`` or the
+            measured ``"zmp"``.
+        swing_ik: the swing hip and knee from two-link inverse kinematics of the ankle path
+            to the sagittal capture-point placement.
+        swing_height_m: lift of the ankle path (a half-sine over the swing).
+        swing_press_m: the ankle path ends this far below the standing ankle height (a
+            firm touchdown).
     """
 
     start_s: bounded(0.0, 5.0) = 0.2
@@ -181,6 +232,17 @@ class AssistedWalkConfig:
     step_width_min_m: bounded(0.0, 0.5) = 0.12
     step_width_max_m: bounded(0.0, 0.8) = 0.40
     placement_kp_n_m_per_m: bounded(0.0, 1e5) = 400.0
+    cp_sagittal: Bool = False
+    clearance_end_phase: bounded(0.1, 1.0) = 1.0
+    step_length_min_m: bounded(-0.5, 0.5) = 0.05
+    step_length_max_m: bounded(0.0, 1.0) = 0.5
+    ds_max_s: bounded(0.0, 3.0) = 0.0
+    cp_pivot: Literal["ankle", "zmp"] = "ankle"
+    swing_ik: Bool = False
+    swing_height_m: bounded(0.0, 0.3) = 0.1
+    swing_press_m: bounded(0.0, 0.1) = 0.02
+    cp_back_m: bounded(0.0, 0.3) = 0.0
+    touchdown_ahead: Bool = True
 
 
 def _smoothstep(x: float) -> float:
@@ -216,6 +278,8 @@ class AssistedWalk:
         self._leg_len = float(
             -sum(model.body(names.body(b, "r")).pos[2] for b in ("shank", "foot"))
         )
+        self._thigh = float(-model.body(names.body("shank", "r")).pos[2])
+        self._shank = self._leg_len - self._thigh
         # per side: (hip motor, hip qpos, hip dof, knee motor, knee qpos, knee dof)
         self._leg = []
         for s in names.SIDES:
@@ -242,9 +306,13 @@ class AssistedWalk:
             self._pd.append((act, jnt.qposadr[0], jnt.dofadr[0], kp, kd, lean))
         # frontal-plane balance (free walking): hip adduction (motor, dof) and the sign of
         # its effect on the foot's y (+1 right: adduction moves the foot to +y; -1 left)
-        self._lateral = cfg.shift_kp_per_s2 > 0.0 or cfg.cp_placement
-        self._add = [(self._act[names.motor(names.sided("hip_adduction", s))],
-                      model.joint(names.sided("hip_adduction", s)).dofadr[0]) for s in names.SIDES]  # fmt: skip
+        self._lateral = (cfg.shift_kp_per_s2 > 0.0 or cfg.cp_placement or cfg.cp_sagittal
+                         or cfg.swing_ik)  # fmt: skip
+        self._hipjnt = [model.joint(names.sided("hip_flexion", s)).id for s in names.SIDES]
+        self._add = []
+        for s in names.SIDES:
+            j = names.sided("hip_adduction", s)
+            self._add.append((self._act[names.motor(j)], model.joint(j).dofadr[0]))
         self._sgn = (1.0, -1.0)
         self._g = float(np.linalg.norm(model.opt.gravity))
 
@@ -257,12 +325,15 @@ class AssistedWalk:
         self._t_prev = float(data.time)
         self._v = float(data.qvel[0])
         self.walking = False
+        self.ds = False
+        self._t_ds = 0.0
         self.stance = 1 - names.SIDES.index(self.cfg.first_swing)
         self.touchdowns = 0
         if self._lateral:
             mujoco.mj_comPos(model, data)
             self._ycom0 = float(data.subtree_com[1, 1])
             self._omega = math.sqrt(self._g / float(data.subtree_com[1, 2]))
+            self._z_ankle0 = float(data.xpos[self._ankle[0], 2])
         self._switch(data, self.stance)
 
     # --- gait state ---------------------------------------------------------------------
@@ -271,6 +342,7 @@ class AssistedWalk:
         self.stance = new_stance
         sw = self._leg[1 - new_stance]
         self._q_lift = (float(data.qpos[sw[1]]), float(data.qpos[sw[4]]))
+        self._x_lift = float(data.xpos[self._ankle[1 - new_stance], 0])
         self._t_sw = float(data.time)
         self.sigma = 0.0
         self._lifted = False
@@ -281,25 +353,40 @@ class AssistedWalk:
         if not self.walking:
             if t - self._t0 < c.start_s:
                 return
-            if c.shift_kp_per_s2 > 0.0 and t - self._t0 < c.start_s + c.shift_s:
-                # weight shift: lift off once the capture point is within shift_inset_m
-                # of the stance ankle (the COM then still moves toward the stance foot)
-                st = self.stance
-                xi = self._ycom + self._vycom / self._omega
-                p = float(data.xpos[self._ankle[st], 1])
-                if (xi - p) * self._sgn[st] > c.shift_inset_m:
-                    return
+            if (c.shift_kp_per_s2 > 0.0 and t - self._t0 < c.start_s + c.shift_s
+                    and not self._shifted(data)):  # fmt: skip
+                return  # weight shift over the first stance foot
             self.walking = True
             self._switch(data, self.stance)
         swing = 1 - self.stance
         if fn[swing] < c.liftoff_n:
             self._lifted = True
         self.sigma = min(max(self.sigma, (t - self._t_sw) / c.swing_s), 1.0)
-        ahead = data.xpos[self._ankle[swing], 0] > data.xpos[self._ankle[self.stance], 0]
+        x_sw, x_st = data.xpos[self._ankle[swing], 0], data.xpos[self._ankle[self.stance], 0]
+        ahead = not c.touchdown_ahead or x_sw > x_st
+        if self.ds:
+            # double support: the next swing waits for the weight shift over the new
+            # stance foot (at most ds_max_s)
+            if t - self._t_ds < c.ds_max_s and not self._shifted(data):
+                return
+            self.ds = False
+            self._switch(data, self.stance)
+            return
         if (self._lifted and ahead and self.sigma >= c.touchdown_phase
                 and fn[swing] > c.touchdown_n):  # fmt: skip
             self.touchdowns += 1
+            if c.ds_max_s > 0.0 and c.shift_kp_per_s2 > 0.0:
+                self.stance, self.ds, self._t_ds = swing, True, t
+                return
             self._switch(data, swing)
+
+    def _shifted(self, data: mujoco.MjData) -> bool:
+        """The lateral capture point is within ``shift_inset_m`` medial of the stance ankle
+        (or beyond it): the COM still moves toward the stance foot at lift-off."""
+        st = self.stance
+        xi = self._ycom + self._vycom / self._omega
+        p = float(data.xpos[self._ankle[st], 1])
+        return (xi - p) * self._sgn[st] <= self.cfg.shift_inset_m
 
     def target_speed(self, t: float) -> float:
         """Regulated forward speed at ``t``: ``speed_m_s`` faded in over ``speed_ramp_s``."""
@@ -319,10 +406,62 @@ class AssistedWalk:
         (``hip_scale``), the ankle moved ``placement_gain_s x (v - v_target)`` further ahead,
         relative to the pitched pelvis (a forward pitch turns the thigh back)."""
         c = self.cfg
+        if c.cp_sagittal:
+            return self.sagittal_placement(data)
         dv = self._v - self.target_speed(float(data.time))
         dx = min(max(c.placement_gain_s * dv / self._leg_len, -0.3), 0.3)
         h1 = self._swing_table(1.0)[0]
         return c.hip_scale * h1 + math.asin(dx) + float(_pelvis_angles(data.qpos[3:7])[1])
+
+    def sagittal_placement(self, data: mujoco.MjData) -> float:
+        """Swing hip flexion (rad) at touchdown from the sagittal capture point: the ankle
+        placed ``c_x`` behind the capture point predicted to the end of the swing, with
+        ``c_x = v_target T / (exp(omega T) - 1)`` (``T = swing_s``: the steady linear
+        inverted-pendulum gait at the target speed), the step from the stance ankle kept
+        within ``step_length_min_m`` .. ``step_length_max_m``; relative to the pelvis
+        pitch."""
+        c = self.cfg
+        st, sw = self.stance, 1 - self.stance
+        w = self._omega
+        p = float(data.xpos[self._ankle[st], 0])
+        z = self._pivot(p, 0)
+        tau = max(c.swing_s * (1.0 - self.sigma), 0.0)
+        xi_end = z + (self._xcom + self._vxcom / w - z) * math.exp(w * tau)
+        cx = self.target_speed(float(data.time)) * c.swing_s / math.expm1(w * c.swing_s)
+        cx += c.cp_back_m
+        xf = min(max(xi_end - cx, p + c.step_length_min_m), p + c.step_length_max_m)
+        self._xf = xf
+        hip_x = float(data.xanchor[self._hipjnt[sw], 0])
+        dx = min(max((xf - hip_x) / self._leg_len, -0.7), 0.7)
+        return math.asin(dx) + float(_pelvis_angles(data.qpos[3:7])[1])
+
+    def swing_ik_reference(self, data: mujoco.MjData) -> tuple[float, float]:
+        """Swing hip flexion and knee (rad) by sagittal two-link inverse kinematics of an
+        ankle path: forward from the lift-off point to the placement ``sagittal_placement``
+        along a smoothstep over ``clearance_end_phase`` of the swing, up by
+        ``swing_height_m`` (a half-sine) above the standing ankle height and pressed
+        ``swing_press_m`` below it at the end (touchdown)."""
+        c = self.cfg
+        self.sagittal_placement(data)  # the placement self._xf
+        sw = 1 - self.stance
+        sg = self.sigma
+        x = self._x_lift + (self._xf - self._x_lift) * _smoothstep(sg / c.clearance_end_phase)
+        z = self._z_ankle0 + c.swing_height_m * math.sin(math.pi * sg) - c.swing_press_m * sg
+        hip = data.xanchor[self._hipjnt[sw]]
+        dx, dz = x - float(hip[0]), z - float(hip[2])
+        l1, l2 = self._thigh, self._shank
+        d = min(max(math.hypot(dx, dz), 0.3 * (l1 + l2)), 0.999 * (l1 + l2))
+        gamma = math.acos(min(max((l1 * l1 + d * d - l2 * l2) / (2 * l1 * d), -1.0), 1.0))
+        knee = math.pi - math.acos(min(max((l1 * l1 + l2 * l2 - d * d) / (2 * l1 * l2), -1.0), 1.0))
+        pitch = float(_pelvis_angles(data.qpos[3:7])[1])
+        return math.atan2(dx, -dz) + gamma + pitch, knee
+
+    def _pivot(self, ankle: float, axis: int) -> float:
+        """Pivot of the inverted pendulum along ``axis``: the stance ankle, or the measured
+        ZMP (``cp_pivot``; the stance foot's COP in single support) when on the ground."""
+        if self._zmp is not None and np.isfinite(self._zmp[axis]):
+            return float(self._zmp[axis])
+        return ankle
 
     def swing_reference(self, sigma: float, hip_place: float) -> tuple[float, float]:
         """Swing hip flexion and knee angles (rad) at swing phase ``sigma`` in [0, 1]: the
@@ -333,7 +472,7 @@ class AssistedWalk:
         h0, k0 = self._swing_table(0.0)
         h1, _ = self._swing_table(1.0)
         h, k = self._swing_table(sigma)
-        bump = math.sin(math.pi * sigma)
+        bump = math.sin(math.pi * min(sigma / c.clearance_end_phase, 1.0))
         hip = self._q_lift[0] + (h - h0) / (h1 - h0) * (hip_place - self._q_lift[0])
         hip += math.radians(c.clearance_hip_deg) * bump
         knee = c.knee_scale * k + math.radians(c.clearance_knee_deg) * bump
@@ -349,14 +488,17 @@ class AssistedWalk:
         self._v += a * (float(data.qvel[0]) - self._v)
         fn = self._reader.normal_forces(data)[self._feet]
         if self._lateral:
-            self._ycom, self._vycom = self.lateral_com(model, data)
+            mujoco.mj_subtreeVel(model, data)
+            self._xcom, self._ycom = (float(v) for v in data.subtree_com[1, :2])
+            self._vxcom, self._vycom = (float(v) for v in data.subtree_linvel[1, :2])
+            self._zmp = self._reader.zmp(data) if c.cp_pivot == "zmp" else None
         self._update_phase(data, fn)
         share = fn / fn.sum() if fn.sum() > 1.0 else np.zeros(2)
         ang = _pelvis_angles(data.qpos[3:7])
         om = data.qvel[3:6]
         for k, (ha, hq, hd, ka, kq, kd) in enumerate(self._leg):
             qh, vh, qk, vk = data.qpos[hq], data.qvel[hd], data.qpos[kq], data.qvel[kd]
-            swing = self.walking and k != self.stance
+            swing = self.walking and not self.ds and k != self.stance
             if self.walking and not swing:
                 push = c.push_n_m + c.push_gain_n_m_s_per_m * (self.target_speed(t) - self._v)
                 th = -min(max(push, -c.push_max_n_m), c.push_max_n_m)
@@ -366,6 +508,8 @@ class AssistedWalk:
             else:
                 if swing:
                     hr, kr = self.swing_reference(self.sigma, self.placement(data))
+                    if c.swing_ik:
+                        hr, kr = self.swing_ik_reference(data)
                     # toe clearance with the passive AFO: the shank leans back at most
                     # shank_back_deg (knee flexion beyond the measured hip flexion)
                     kr = min(kr, qh + math.radians(c.shank_back_deg))
@@ -379,7 +523,7 @@ class AssistedWalk:
             # hip flexion torque tilts the pelvis forward (+pitch): extend against it
             th -= share[k] * (c.pelvis_kp_n_m_per_rad * ang[1] + c.pelvis_kd_n_m_s_per_rad * om[1])
             u[ha], u[ka] = th, tk
-        if self.walking:
+        if self.walking and not self.ds:
             # the stance hip takes the swing hip's reaction torque on the pelvis
             st, sw = self._leg[self.stance][0], self._leg[1 - self.stance][0]
             load = min(fn[self.stance] / c.stance_load_n, 1.0)
@@ -410,12 +554,6 @@ class AssistedWalk:
                 )
         return np.clip(u, self._lim[:, 0], self._lim[:, 1])
 
-
-    def lateral_com(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[float, float]:
-        """Whole-body COM lateral position (m) and velocity (m/s)."""
-        mujoco.mj_subtreeVel(model, data)
-        return float(data.subtree_com[1, 1]), float(data.subtree_linvel[1, 1])
-
     def foot_target_y(self, y: float, vy: float, ankle_y: np.ndarray) -> float:
         """Lateral touchdown target (m) of the swing ankle: the capture point
         ``xi = y + vy / omega`` (linear inverted pendulum on the stance ankle, ``omega =
@@ -426,8 +564,9 @@ class AssistedWalk:
         st, sw = self.stance, 1 - self.stance
         out = -self._sgn[sw]  # outward direction of the swing side (left: +y)
         p = float(ankle_y[st])
+        z = self._pivot(p, 1)
         tau = max(c.swing_s * (1.0 - self.sigma), 0.0)
-        xi_end = p + (y + vy / self._omega - p) * math.exp(self._omega * tau)
+        xi_end = z + (y + vy / self._omega - z) * math.exp(self._omega * tau)
         w = min(max((xi_end - p) * out + c.cp_offset_m, c.step_width_min_m), c.step_width_max_m)
         return p + out * w
 
@@ -439,18 +578,20 @@ class AssistedWalk:
         y, vy = self._ycom, self._vycom
         ankle_y = data.xpos[self._ankle, 1]
         L = self._leg_len
-        if not self.walking:
+        if not self.walking or self.ds:
             if c.shift_kp_per_s2 <= 0.0:
                 return
             st = self.stance
             goal = float(ankle_y[st])
-            x = (float(data.time) - self._t0) / c.shift_s if c.shift_s > 0 else 1.0
-            y_d = self._ycom0 + (goal - self._ycom0) * _smoothstep(x)
-            # both legs tilt by the shift (the pelvis moves over the stance foot, level)
+            if self.ds:  # double support: the COM straight to the new stance ankle
+                y_d, tilt = goal, 0.0
+            else:  # standing: a ramp, both legs tilt by the shift (the pelvis stays level)
+                x = (float(data.time) - self._t0) / c.shift_s if c.shift_s > 0 else 1.0
+                y_d = self._ycom0 + (goal - self._ycom0) * _smoothstep(x)
+                tilt = c.frontal_kp_n_m_per_rad * (y_d - self._ycom0) / L
             force = self.mass_kg * (c.shift_kp_per_s2 * (y_d - y) - c.shift_kd_per_s * vy)
             for k, (act, _dof) in enumerate(self._add):
-                u[act] -= self._sgn[k] * (c.frontal_kp_n_m_per_rad * (y_d - self._ycom0) / L
-                                          + 0.5 * force * L)  # fmt: skip
+                u[act] -= self._sgn[k] * (tilt + 0.5 * force * L)
         elif c.cp_placement:
             sw = 1 - self.stance
             act, dof = self._add[sw]

@@ -195,3 +195,38 @@ def test_paper_ik_and_dm_control_reach_the_gait_points() -> None:
         assert res.success
         theirs = kinematics.forward(res.qpos, P.links_mm)
         assert np.linalg.norm(theirs - p_ref) / np.linalg.norm(p_ref) < IK_TOL
+
+
+def test_ik_solver_and_fast_spline_equal_the_reference_functions_bit_for_bit() -> None:
+    """The controller's IKSolver is solve_ik + forward to the bit (same iterations, same
+    angles, same error), with and without the null-space posture; the periodic spline's
+    one-point evaluation is the spline's own; solve2 is np.linalg.solve's."""
+    from biosim.systems.centipede.controllers import GaitReference
+
+    links = CentipedeParams().links_mm
+    H = np.array([[0.1, -0.2], [0.05, 0.3], [-0.1, 0.02]])
+
+    def posture(phi: np.ndarray) -> np.ndarray:
+        out = np.array(phi, dtype=float)
+        out[2:] = H @ out[:2]
+        return out
+
+    rng = np.random.default_rng(7)
+    for post in (None, posture):
+        solver = kinematics.IKSolver(links, 1e-6, 50, 1e-3, post)
+        for _ in range(200):
+            start = rng.uniform(-0.3, 0.3, 5)
+            target = kinematics.forward(rng.uniform(-0.3, 0.3, 5), links)
+            want = kinematics.solve_ik(target, start, links, 1e-6, 50, 1e-3, post)
+            got, tip = solver.solve(target, start)
+            assert np.array_equal(got.phi, want.phi) and got.iterations == want.iterations
+            assert got.relative_error == want.relative_error
+            assert np.array_equal(tip, kinematics.forward(want.phi, links))
+    ref = GaitReference(load_gait_points(), 8.0, links, H)
+    for t in np.r_[rng.uniform(-20.0, 20.0, 200), 0.0, 8.0, ref.knots]:
+        want = posture(np.r_[ref._spline(t % ref.cycle_s), 0.0, 0.0, 0.0])
+        assert np.array_equal(ref.pose(float(t)), want)
+    a, b = rng.standard_normal((2, 2)), rng.standard_normal(2)
+    assert np.array_equal(kinematics.solve2(a, b), np.linalg.solve(a, b))
+    with pytest.raises(np.linalg.LinAlgError):
+        kinematics.solve2(np.zeros((2, 2)), b)

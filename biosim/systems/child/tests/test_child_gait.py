@@ -237,3 +237,34 @@ def test_table_points_not_applicable_when_ctrl_dt_misses_phase_times() -> None:
     out = run_experiment(cfg, write=False).metrics
     row = next(c for c in out["paper_checks"] if c["name"] == "table1_points")
     assert row["evaluated"] is False and "never sampled" in row["note"]
+
+
+def test_batched_evaluations_equal_the_per_sample_ones_bit_for_bit() -> None:
+    """The prescribed loop's batched playback and the metrics' batched paper method give
+    every sample's per-sample result exactly (np.array_equal), knots included."""
+    m, d, ctl = _setup(7)
+    period = ctl.playback.right.period_s
+    times = np.r_[np.linspace(-0.3, 2.1 * period, 37), 0.05 * period, 0.55 * period]
+    batch = ctl.prescribed_states(m, times)
+    for i, t in enumerate(times):
+        for got, want in zip(batch, ctl.prescribed_state(m, float(t)), strict=True):
+            assert np.array_equal(got[i], want)
+    chain = dynamics.chain_from_model(m, names.JOINTS)
+    qadr = np.array([m.joint(j).qposadr[0] for j in names.JOINTS])
+    vadr = np.array([m.joint(j).dofadr[0] for j in names.JOINTS])
+    q, qd, qdd = batch[0][:, qadr], batch[1][:, vadr], batch[2][:, vadr]
+    force, moment = dynamics.connection_wrenches_many(chain, q, qd, qdd)
+    for i in range(len(times)):
+        f, mom = dynamics.connection_wrenches(chain, q[i], qd[i], qdd[i])
+        assert np.array_equal(force[i], f) and np.array_equal(moment[i], mom)
+    # joint_reactions (all joints at once) against the per-joint formula
+    inverse.set_motion(m, d, *(x[5] for x in batch))
+    world, body = inverse.joint_reactions(m, d)
+    for j in range(m.njnt):
+        b = int(m.jnt_bodyid[j])
+        c, p = d.subtree_com[int(m.body_rootid[b])], d.xanchor[j]
+        torque, f = d.cfrc_int[b, :3], d.cfrc_int[b, 3:]
+        mom = torque + np.cross(c - p, f)
+        R = d.xmat[b].reshape(3, 3)
+        assert np.array_equal(world[j], np.r_[f, mom])
+        assert np.array_equal(body[j], np.r_[R.T @ f, R.T @ mom])

@@ -86,3 +86,30 @@ def test_spool_rates_do_not_straddle_a_phase_time(runs4) -> None:
     for i in on:
         mid = 0.5 * (acc[i - 1] + acc[i + 1])
         assert np.all(np.abs(acc[i] - mid) <= 0.05 * scale), (t[i], acc[i - 1 : i + 2])
+
+
+def test_batched_orthosis_playback_equals_the_per_sample_one_bit_for_bit() -> None:
+    """The prescribed loop's batched states (playback for every stencil time at once) are
+    prescribed_state's exactly, phase-time samples included; the sparse knee arm is the
+    dense tendon Jacobian's."""
+    from biosim.systems.child.controllers import OrthosisPlayback, TablePlaybackConfig
+    from biosim.systems.child.params import ChildInitialState
+    from biosim.systems.child.system import initialize
+
+    p = ChildParams(age_years=7)
+    m = build(p, "orthosis").compile()
+    d = mujoco.MjData(m)
+    ctl = OrthosisPlayback(TablePlaybackConfig(), p, "orthosis", m)
+    rng = np.random.default_rng(0)
+    initialize(m, d, p, ChildInitialState(), "orthosis", rng)
+    ctl.reset(m, d, rng)
+    period = ctl.playback.right.period_s
+    times = np.r_[np.arange(0, 60) * 2.5e-4 + 0.03, 0.05 * period, 0.55 * period, 0.2 * period]
+    batch = ctl.prescribed_states(m, times)
+    for i, t in enumerate(times):
+        for got, want in zip(batch, ctl.prescribed_state(m, float(t)), strict=True):
+            assert np.array_equal(got[i], want)
+    solve = ctl.solve
+    mujoco.mj_inverse(m, solve.data)
+    dense = -tendon_jacobian(m, solve.data)[solve.tendons, solve.knee_dof]
+    assert np.array_equal(-solve._knee_arm_column(solve.data), dense)

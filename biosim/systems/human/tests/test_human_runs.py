@@ -206,3 +206,12 @@ def test_opensim_export_round_trip(tmp_path) -> None:
     np.testing.assert_allclose(
         g["r_ground_force_vy"], res.run.signal("grf_foot_r_n")[:, 2], atol=1e-6
     )
+
+
+@pytest.mark.parametrize("config", ["human_stand.yaml", "human_push.yaml", "human_squat.yaml"])
+def test_one_step_lqr_refuses_a_longer_control_period(config) -> None:
+    # The LQR is designed for one physics step; a held gain would not fit (README "Squat").
+    from biosim.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="sim.ctrl_dt_s"):
+        load_config(CONFIGS / config, ["sim.ctrl_dt_s=0.004", "output.video=false"])

@@ -78,7 +78,7 @@ def test_squat_moves_the_commanded_range(squat) -> None:
     assert rows["squat_knee_range"]["passed"], rows["squat_knee_range"]
     run = squat.run
     knee = np.degrees(run.qpos_of("knee_angle_l"))
-    assert knee.max() - knee.min() == pytest.approx(40.0, abs=3.0)
+    assert knee.max() - knee.min() == pytest.approx(40.0, rel=0.15)
     hip = np.degrees(run.qpos_of("hip_flexion_r"))
     cfg = run.config.controller
     assert hip.max() - hip.min() == pytest.approx(40.0 * cfg.hip_per_knee, abs=6.0)

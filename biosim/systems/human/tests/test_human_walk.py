@@ -97,6 +97,40 @@ def test_free_walk_has_no_aids_and_only_reports() -> None:
     assert "walk_steps" not in rows
 
 
+def test_free_walk_balance_strategy_keeps_stepping() -> None:
+    # Measured (README "Assisted walking"): 22 steps in 10 s, no fall, 0.09 m/s (0.5 ms step:
+    # 20 steps). Pinned with a margin; a report, not a gate.
+    res = _run("human_walk_free.yaml")
+    m = res.run.model
+    acts = {m.actuator(i).name for i in range(m.nu)}
+    assert not set(AIDS) & acts  # no external force: orthosis motors, servos, passive AFO
+    assert np.abs(res.run.arrays["qfrc_applied"]).max() == 0.0
+    r = res.metrics["results"]
+    assert r["steps"] >= 15
+    assert r["balance_kept"] and r["non_foot_ground_force_max_n"] == 0.0
+    assert r["distance_m"] > 0.5  # it walks forward, slowly
+    td = np.array(r["step_touchdowns_s"])
+    assert td[-1] > res.run.time[-1] - 1.0 and np.diff(td).max() < 1.5  # no stall
+    for s in names.SIDES:
+        for j in names.orthosis_joints(s):
+            assert r["orthosis"][j]["peak_torque_n_m"] <= res.run.params.torque_limit(j) + 1e-9
+    rows = _gates(res)
+    assert rows["walk_free_steps"]["kind"] == "report"
+
+
+def test_free_walk_without_the_balance_strategy_falls_after_one_step() -> None:
+    off = {
+        "controller.shift_kp_per_s2": "0",
+        "controller.cp_placement": "false",
+        "controller.cp_sagittal": "false",
+        "controller.swing_ik": "false",
+        "sim.duration_s": "3.0",
+    }
+    r = _run("human_walk_free.yaml", **off).metrics["results"]
+    assert r["steps"] <= 1
+    assert not r["balance_kept"] and r["fall_time_s"] < 2.0
+
+
 def _stance_force(t: np.ndarray, intervals) -> np.ndarray:
     f = np.zeros_like(t)
     for a, b in intervals:
