@@ -19,6 +19,8 @@ moved off the first crossed joint axis by ``attachment_offset_mm`` in the direct
 makes the lever arm largest (a x u), and the two ends at mid -/+ (r - q)/2, the proximal end
 on the proximal segment. So every tendon's rest vector is exactly the appendix vector.
 The inputs lev.tr.a/b insert on the prefemur at a given point (``input_insertion_mm``).
+This is ``params.muscle_placement = "lever"`` (default); ``"inside"`` instead translates each
+vector so that its ends lie on or inside its segments' drawn envelopes (:func:`inside_points`).
 """
 
 from __future__ import annotations
@@ -251,7 +253,8 @@ def gamma_from_unit(m: Muscle) -> float:
 # --- Drawn segment envelopes and the placement residual (display only) ----------------------
 #
 # The muscle ends above are placed for the mechanics (rest vector = Appendix A, lever arm =
-# attachment_offset_mm); the drawn segments are then sized around them [C]: each envelope is
+# attachment_offset_mm; or by the ``inside`` placement below); the drawn segments are then
+# sized around them [C]: each envelope is
 # just large enough to hold its segment's muscle ends, capped at a plausible anatomical size
 # (README "Muscles -> tendons"). Visual geoms only (contype = conaffinity = 0, density 0 on
 # bodies with explicit inertia), so the physics does not depend on them (tested).
@@ -402,7 +405,8 @@ def placement_residual(params: CentipedeParams) -> dict[str, float]:
 #    joint, keeping the sign of the ``lever`` placement's (a linear objective on a convex
 #    set): over-damping (Def. 2) grows with the lever arm, and the same sign keeps each
 #    spring's torque direction, so this is the inside placement closest in mechanics to the
-#    validated one (README "Muscle placement"). The inputs lev.tr.a/b instead take the inside
+#    validated one (README "Muscle placement"); where no inside placement has that sign
+#    (co.fe_E), the largest lever arm of the other. The inputs lev.tr.a/b instead take the inside
 #    placement nearest their stated insertion (input_insertion_mm), which lies outside the
 #    prefemur capsule (0.67 mm from its axis).
 # 2. If it is empty (the muscle is longer than its two envelopes allow), c minimises the
@@ -459,11 +463,18 @@ def capped_envelopes(params: CentipedeParams) -> dict[str, Envelope]:
         TRUNK: Envelope(
             TRUNK, "box", np.array([0.0, 0.0, TRUNK_INNER_Z_MM + half_z]), box, 0.0, box
         ),
-        "coxa": Envelope("coxa", "sphere", np.zeros(3), np.array([cap, 0.0, 0.0]), 0.0, np.array([cap, 0.0, 0.0])),
+        "coxa": Envelope(
+            "coxa", "sphere", np.zeros(3), np.array([cap, 0.0, 0.0]), 0.0, np.array([cap, 0.0, 0.0])
+        ),
     }
     for seg, length in zip(names.SEGMENTS[1:], params.links_mm, strict=True):
         env[seg] = Envelope(
-            seg, "capsule", np.zeros(3), np.array([cap, 0.0, 0.0]), float(length), np.array([cap, 0.0, 0.0])
+            seg,
+            "capsule",
+            np.zeros(3),
+            np.array([cap, 0.0, 0.0]),
+            float(length),
+            np.array([cap, 0.0, 0.0]),
         )
     return env
 
@@ -531,7 +542,12 @@ def _solve_inside(m: Muscle, params: CentipedeParams) -> Placement:
         return env.pos + np.array([0.0, 0.0, z + 0.5 * env.length])
 
     mid = 0.5 * (centre(env_p, z0[m.proximal]) + centre(env_d, z0[m.distal]))
-    starts = [lever_prox, mid - 0.5 * w, centre(env_p, z0[m.proximal]), centre(env_d, z0[m.distal]) - w]
+    starts = [
+        lever_prox,
+        mid - 0.5 * w,
+        centre(env_p, z0[m.proximal]),
+        centre(env_d, z0[m.distal]) - w,
+    ]
 
     def residual(x: np.ndarray) -> float:
         return max(
@@ -541,27 +557,33 @@ def _solve_inside(m: Muscle, params: CentipedeParams) -> Placement:
 
     # Step 0: the least signed distance reachable (< 0: the muscle fits with room to spare).
     c_minimax, t_signed = _minimax(env_p, sh_p, env_d, sh_d, starts)
-    if is_input and residual(lever_prox) == 0.0:
-        best = lever_prox
-    else:
-        if is_input:
-            obj = lambda x: float(np.sum((x[:3] + w - insertion) ** 2))  # noqa: E731
-        else:
-            obj = lambda x: -sign * lever(x)  # noqa: E731
-        cons = _inside_constraints(env_p, sh_p, INSIDE_MARGIN_MM) + _inside_constraints(
-            env_d, sh_d, INSIDE_MARGIN_MM
-        )
-        best, best_f = c_minimax, math.inf
+    if is_input and residual(lever_prox) == 0.0:  # the stated insertion fits: kept
+        return Placement((lever_prox, lever_dist), 0.0, lever(lever_prox), True)
+    cons = _inside_constraints(env_p, sh_p, INSIDE_MARGIN_MM) + _inside_constraints(
+        env_d, sh_d, INSIDE_MARGIN_MM
+    )
+
+    def fit(obj) -> np.ndarray | None:
+        best, best_f = None, math.inf
         for x0 in (c_minimax, *starts) if t_signed <= INSIDE_MARGIN_MM else ():
             r = minimize(
                 obj, x0, method="SLSQP", constraints=cons, options={"ftol": 1e-14, "maxiter": 500}
             )
             if residual(r.x) == 0.0 and r.fun < best_f - 1e-12:
                 best, best_f = r.x[:3].copy(), float(r.fun)
-        if not math.isfinite(best_f):  # does not fit: the least residual, then the objective
-            best = _best_near_minimax(
-                env_p, sh_p, env_d, sh_d, c_minimax, lambda x: -sign * lever(x), residual
-            )
+        return best
+
+    if is_input:
+        best = fit(lambda x: float(np.sum((x[:3] + w - insertion) ** 2)))
+    else:
+        best = fit(lambda x: -sign * lever(x))
+        if best is not None and sign * lever(best) < 0.0:
+            # No inside placement has the lever sign: the largest lever arm of the other.
+            best = fit(lambda x: sign * lever(x))
+    if best is None:  # does not fit: the least residual, then the largest lever arm
+        best = _best_near_minimax(
+            env_p, sh_p, env_d, sh_d, c_minimax, lambda x: -sign * lever(x), residual
+        )
     res = residual(best)
     return Placement((best.copy(), best + w), res, lever(best), res == 0.0)
 
@@ -606,7 +628,9 @@ def _best_near_minimax(env_p, sh_p, env_d, sh_d, c0, obj, residual) -> np.ndarra
         {"type": "ineq", "fun": lambda x: bound - outside_distance(env_p, x[:3] + sh_p)[0]},
         {"type": "ineq", "fun": lambda x: bound - outside_distance(env_d, x[:3] + sh_d)[0]},
     ]
-    r = minimize(obj, c0, method="SLSQP", constraints=cons, options={"ftol": 1e-15, "maxiter": 1000})
+    r = minimize(
+        obj, c0, method="SLSQP", constraints=cons, options={"ftol": 1e-15, "maxiter": 1000}
+    )
     if residual(r.x) <= bound and r.fun <= obj(c0):
         return r.x[:3].copy()
     return c0

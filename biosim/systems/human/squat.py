@@ -322,6 +322,13 @@ class Squat:
         self._moment = np.zeros((model.nu, model.nv))
         self._feet = [model.body(names.body("foot", s)).id for s in names.SIDES]
         self._jac = np.zeros((6, model.nv))
+        # Each actuator on one hinge with a scalar gear (the orthosis motors and the servos):
+        # the actuator solution is then the joint's force over the gear.
+        one_joint = (model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT).all() and np.all(
+            model.jnt_type[model.actuator_trnid[:, 0]] == mujoco.mjtJoint.mjJNT_HINGE
+        )
+        self._act_dofs = model.jnt_dofadr[model.actuator_trnid[:, 0]]
+        self._act_gear = model.actuator_gear[:, 0].copy() if one_joint else None
 
     def dynamic_ff(
         self, model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
@@ -350,6 +357,8 @@ class Squat:
             jt[:, 6 * i : 6 * i + 6] = self._jac.T
         dl = np.linalg.lstsq(jt[self._unact], h[self._unact], rcond=None)[0]
         need = h - jt @ dl
+        if self._act_gear is not None:  # one joint per actuator: the least squares is exact
+            return need[self._act_dofs] / self._act_gear
         mujoco.mju_sparse2dense(
             self._moment,
             d.actuator_moment,

@@ -265,6 +265,7 @@ class AssistedWalk:
         self.params = params
         table = gait_table()
         self._table = GaitTrajectory(table, 1.0)  # evaluated at the cycle fraction
+        self._swing_ends: dict[float, tuple[float, float]] = {}
         self._col = {c: table.joint_index(c) for c in ("hip", "knee")}
         self._lim = model.actuator_ctrlrange.copy()
         self._reader = ContactReader(model, contact_groups(params, ""))
@@ -397,9 +398,14 @@ class AssistedWalk:
     def _swing_table(self, sigma: float) -> tuple[float, float]:
         """[perry] hip and knee (rad) at swing phase ``sigma`` (``swing_start_percent``..100)."""
         c = self.cfg
+        if sigma in self._swing_ends:  # lift-off and touchdown: constants, looked up often
+            return self._swing_ends[sigma]
         pct = c.swing_start_percent + sigma * (100.0 - c.swing_start_percent)
-        q = self._table.evaluate(pct / 100.0)[0]
-        return float(q[self._col["hip"]]), float(q[self._col["knee"]])
+        q = self._table.angles_rad(pct / 100.0)  # the angles only (not the derivatives)
+        out = float(q[self._col["hip"]]), float(q[self._col["knee"]])
+        if sigma in (0.0, 1.0):
+            self._swing_ends[sigma] = out
+        return out
 
     def placement(self, data: mujoco.MjData) -> float:
         """Swing hip flexion (rad) at touchdown: the table's initial-contact angle
