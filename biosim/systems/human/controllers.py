@@ -125,12 +125,61 @@ EQ_ITERATIONS = 30
 EQ_TOL = 1e-6
 
 
+#: Finite-difference step of the equilibrium Newton's Jacobian (m or rad).
+EQ_FD = 1e-7
+
+
+def unactuated_dofs(model: mujoco.MjModel) -> np.ndarray:
+    """The coordinates no actuator drives while standing: pelvis height, roll and pitch, and
+    both ankles, subtalars and MTPs (the passive AFO)."""
+    afo = [model.joint(j).dofadr[0] for s in names.SIDES for j in names.afo_joints(s)]
+    return np.array([2, 3, 4, *afo])
+
+
 def _unactuated_residual(model, data, q, dofs) -> np.ndarray:
     data.qpos[:] = q
     data.qvel[:] = 0.0
     data.qacc[:] = 0.0
     mujoco.mj_inverse(model, data)
     return data.qfrc_inverse[dofs].copy()
+
+
+def equilibrium_newton(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    q: np.ndarray,
+    iterations: int = EQ_ITERATIONS,
+    max_step: float | None = None,
+) -> tuple[np.ndarray, float]:
+    """Newton on :func:`unactuated_dofs` from ``q`` until ``mj_inverse`` at rest needs no
+    force on them (to ``EQ_TOL``); ``max_step`` (m or rad) caps every step, so the feet never
+    leave the floor while it converges from a posture far from equilibrium.
+
+    Returns:
+        ``(q, worst residual)`` (N or N m).
+    """
+    dofs = unactuated_dofs(model)
+    q = q.copy()
+    dq = np.zeros(model.nv)
+    for _ in range(iterations):
+        r = _unactuated_residual(model, data, q, dofs)
+        if np.abs(r).max() < EQ_TOL:
+            break
+        jac = np.zeros((len(dofs), len(dofs)))
+        for k, d in enumerate(dofs):
+            dq[:] = 0.0
+            dq[d] = EQ_FD
+            qk = q.copy()
+            mujoco.mj_integratePos(model, qk, dq, 1.0)
+            jac[:, k] = (_unactuated_residual(model, data, qk, dofs) - r) / EQ_FD
+        step = -np.linalg.lstsq(jac, r, rcond=None)[0]
+        big = np.abs(step).max()
+        if max_step is not None and big > max_step:
+            step *= max_step / big
+        full = np.zeros(model.nv)
+        full[dofs] = step
+        mujoco.mj_integratePos(model, q, full, 1.0)
+    return q, float(np.abs(_unactuated_residual(model, data, q, dofs)).max())
 
 
 def static_equilibrium(model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray) -> np.ndarray:
@@ -144,24 +193,7 @@ def static_equilibrium(model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray
     """
     q = q.copy()
     q[2] = equilibrium_height(model, data, q)
-    afo = [model.joint(j).dofadr[0] for s in names.SIDES for j in names.afo_joints(s)]
-    dofs = np.array([2, 3, 4, *afo])
-    dq = np.zeros(model.nv)
-    for _ in range(EQ_ITERATIONS):
-        r = _unactuated_residual(model, data, q, dofs)
-        if np.abs(r).max() < EQ_TOL:
-            break
-        jac = np.zeros((len(dofs), len(dofs)))
-        for k, d in enumerate(dofs):
-            dq[:] = 0.0
-            dq[d] = 1e-7
-            qk = q.copy()
-            mujoco.mj_integratePos(model, qk, dq, 1.0)
-            jac[:, k] = (_unactuated_residual(model, data, qk, dofs) - r) / 1e-7
-        step = np.zeros(model.nv)
-        step[dofs] = -np.linalg.lstsq(jac, r, rcond=None)[0]
-        mujoco.mj_integratePos(model, q, step, 1.0)
-    return q
+    return equilibrium_newton(model, data, q)[0]
 
 
 def standing_lqr_gain(

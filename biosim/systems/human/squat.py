@@ -52,21 +52,25 @@ from biosim.core.record import RunData, replay
 from biosim.core.schema import Bool, bounded, bounded_int, params_dataclass
 from biosim.errors import ConfigError
 from biosim.systems.human import names
+from biosim.systems.human.balance import (
+    no_fall_check,
+    only_feet_touch_check,
+    zmp_inside_check,
+)
 from biosim.systems.human.controllers import (
+    equilibrium_newton,
     standing_lqr_gain,
     static_equilibrium,
+    unactuated_dofs,
     upright_qpos,
 )
 from biosim.systems.human.dynamics import grf_estimate
 from biosim.systems.human.params import HumanParams
-from biosim.systems.human.walking import FALL_HEIGHT_FRACTION
 
-#: Damped Newton of :func:`balance_posture`: iterations, largest step per iteration (rad or
-#: m), convergence threshold (N or N m) and finite-difference step.
+#: Damped Newton of :func:`balance_posture`: iterations and largest step per iteration (rad
+#: or m); threshold and finite-difference step as ``controllers.equilibrium_newton``.
 NEWTON_ITERATIONS = 80
 NEWTON_MAX_STEP = 0.01
-NEWTON_TOL = 1e-6
-NEWTON_FD = 1e-7
 #: Finite-difference step of the linearisation (as ``lqr_stand``).
 FD_EPS = 1e-6
 #: Spacing (s) of the samples at which the metrics evaluate the estimator (choice: 100 Hz,
@@ -127,19 +131,6 @@ class SquatConfig:
     knee_kd_n_m_s_per_rad: bounded(0.0, 1e3) = 20.0
 
 
-def _unactuated_dofs(model: mujoco.MjModel) -> np.ndarray:
-    afo = [model.joint(j).dofadr[0] for s in names.SIDES for j in names.afo_joints(s)]
-    return np.array([2, 3, 4, *afo])
-
-
-def _residual(model, data, q, dofs) -> np.ndarray:
-    data.qpos[:] = q
-    data.qvel[:] = 0.0
-    data.qacc[:] = 0.0
-    mujoco.mj_inverse(model, data)
-    return data.qfrc_inverse[dofs].copy()
-
-
 def balance_posture(
     model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray
 ) -> tuple[np.ndarray, float]:
@@ -150,28 +141,7 @@ def balance_posture(
     Returns:
         ``(q, worst residual)`` (N or N m).
     """
-    dofs = _unactuated_dofs(model)
-    q = q.copy()
-    dq = np.zeros(model.nv)
-    for _ in range(NEWTON_ITERATIONS):
-        r = _residual(model, data, q, dofs)
-        if np.abs(r).max() < NEWTON_TOL:
-            break
-        jac = np.zeros((len(dofs), len(dofs)))
-        for k, d in enumerate(dofs):
-            dq[:] = 0.0
-            dq[d] = NEWTON_FD
-            qk = q.copy()
-            mujoco.mj_integratePos(model, qk, dq, 1.0)
-            jac[:, k] = (_residual(model, data, qk, dofs) - r) / NEWTON_FD
-        step = -np.linalg.lstsq(jac, r, rcond=None)[0]
-        big = np.abs(step).max()
-        if big > NEWTON_MAX_STEP:
-            step *= NEWTON_MAX_STEP / big
-        full = np.zeros(model.nv)
-        full[dofs] = step
-        mujoco.mj_integratePos(model, q, full, 1.0)
-    return q, float(np.abs(_residual(model, data, q, dofs)).max())
+    return equilibrium_newton(model, data, q, NEWTON_ITERATIONS, NEWTON_MAX_STEP)
 
 
 def _feet_pose(model, data, q) -> tuple[np.ndarray, np.ndarray]:
@@ -318,7 +288,7 @@ class Squat:
         free.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
         self._free = free
         self._free_data = mujoco.MjData(free)
-        self._unact = _unactuated_dofs(model)
+        self._unact = unactuated_dofs(model)
         self._moment = np.zeros((model.nu, model.nv))
         self._feet = [model.body(names.body("foot", s)).id for s in names.SIDES]
         self._jac = np.zeros((6, model.nv))
@@ -605,40 +575,7 @@ SQUAT_CHECKS = (
         metric="sole_box_force_min_n",
         applies=_is_squat,
     ),
-    PaperCheck(
-        name="squat_zmp_inside_support",
-        source="(choice) balance kept: ZMP inside the convex hull of the soles",
-        description="smallest ZMP distance inside the support polygon over the run",
-        unit="m",
-        paper_value=0.0,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_least",
-        metric="zmp_support_margin_min_m",
-        applies=_is_squat,
-    ),
-    PaperCheck(
-        name="squat_only_feet_touch",
-        source="(choice) no segment but the feet touches the ground",
-        description="largest ground normal force on the hands or any other segment",
-        unit="N",
-        paper_value=0.0,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_most",
-        metric="non_foot_ground_force_max_n",
-        applies=_is_squat,
-    ),
-    PaperCheck(
-        name="squat_no_fall",
-        source="(choice) no fall: the pelvis never below 0.8 of its standing height",
-        description="lowest pelvis height over the run / standing pelvis height",
-        unit="-",
-        paper_value=FALL_HEIGHT_FRACTION,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_least",
-        metric="pelvis_height_min_over_standing",
-        applies=_is_squat,
-    ),
+    zmp_inside_check("squat_zmp_inside_support", _is_squat),
+    only_feet_touch_check("squat_only_feet_touch", _is_squat),
+    no_fall_check("squat_no_fall", _is_squat),
 )

@@ -18,6 +18,12 @@ from biosim.core.schema import CameraConfig, SimConfig
 from biosim.errors import ConfigError
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.human import names, opensim, squat, walking
+from biosim.systems.human.balance import (
+    FALL_HEIGHT_FRACTION,
+    no_fall_check,
+    only_feet_touch_check,
+    zmp_inside_check,
+)
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
 from biosim.systems.human.controllers import (
     GaitPlaybackConfig,
@@ -28,7 +34,6 @@ from biosim.systems.human.controllers import (
     upright_qpos,
 )
 from biosim.systems.human.params import HumanInitialState, HumanParams
-from biosim.systems.human.walking import FALL_HEIGHT_FRACTION
 
 #: Standing checks: the last second is averaged (choice).
 STAND_WINDOW_S = 1.0
@@ -261,18 +266,7 @@ PAPER_CHECKS = (
         metric="foot_grf_z_over_weight_last_s",
         applies=_is_stand,
     ),
-    PaperCheck(
-        name="zmp_inside_support",
-        source="(choice) balance kept: ZMP inside the convex hull of the soles",
-        description="smallest ZMP distance inside the support polygon over the run",
-        unit="m",
-        paper_value=0.0,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_least",
-        metric="zmp_support_margin_min_m",
-        applies=_is_stand,
-    ),
+    zmp_inside_check("zmp_inside_support", _is_stand),
     PaperCheck(
         name="pelvis_height_kept",
         source="(choice) quiet standing: pelvis height within 2 cm",
@@ -298,18 +292,7 @@ PAPER_CHECKS = (
         metric="pelvis_height_max_deviation_m",
         applies=_is_push,
     ),
-    PaperCheck(
-        name="no_fall_during_push",
-        source="(choice) balance kept: the pelvis never below 0.8 of its standing height",
-        description="lowest pelvis height over the run / standing pelvis height",
-        unit="-",
-        paper_value=FALL_HEIGHT_FRACTION,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_least",
-        metric="pelvis_height_min_over_standing",
-        applies=_is_push,
-    ),
+    no_fall_check("no_fall_during_push", _is_push),
     PaperCheck(
         name="pelvis_recovered",
         source="(choice) recovered: the pelvis back within 2 cm of its height over the last second",
@@ -322,18 +305,7 @@ PAPER_CHECKS = (
         metric="pelvis_height_last_s_max_deviation_m",
         applies=_is_push,
     ),
-    PaperCheck(
-        name="only_feet_touch",
-        source="(choice) no segment but the feet touches the ground",
-        description="largest ground normal force on the hands or any other segment",
-        unit="N",
-        paper_value=0.0,
-        tolerance=0.0,
-        tolerance_kind="abs",
-        comparison="at_most",
-        metric="non_foot_ground_force_max_n",
-        applies=_is_stand,
-    ),
+    only_feet_touch_check("only_feet_touch", _is_stand),
     PaperCheck(
         name="newton_whole_body",
         source="[human34] Eq. 3 (corrected: sum F_ext = sum m_i (a_i - g)) (derived)",

@@ -79,12 +79,15 @@ from biosim.core.contact import ContactReader, stance_events, stance_from_force
 from biosim.core.record import RunData
 from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.human import names
+from biosim.systems.human.balance import (
+    FALL_HEIGHT_FRACTION,
+    no_fall_check,
+    only_feet_touch_check,
+)
 from biosim.systems.human.builder import WALK_AID_DOFS, contact_groups
 from biosim.systems.human.controllers import gait_table, upright_qpos
 from biosim.systems.human.params import HumanParams
 
-#: Balance kept: pelvis above this fraction of its standing height (acceptance choice: 0.8).
-FALL_HEIGHT_FRACTION = 0.8
 #: Gates of ``human_walk`` (acceptance choices): consecutive steps and mean forward speed.
 MIN_STEPS = 10
 MIN_SPEED_M_S = 0.3
@@ -796,32 +799,8 @@ def _walk_checks(applies, kind: str, tag: str) -> tuple[PaperCheck, ...]:
             kind=kind,
             applies=applies,
         ),
-        PaperCheck(
-            name=f"{tag}_pelvis_height",
-            source="(choice) balance kept: pelvis above 0.8 of standing height",
-            description="lowest pelvis height / standing pelvis height",
-            unit="-",
-            paper_value=FALL_HEIGHT_FRACTION,
-            tolerance=0.0,
-            tolerance_kind="abs",
-            comparison="at_least",
-            metric="pelvis_height_min_over_standing",
-            kind=kind,
-            applies=applies,
-        ),
-        PaperCheck(
-            name=f"{tag}_only_feet_touch",
-            source="(choice) balance kept: no body but the feet touches the ground",
-            description="largest ground normal force on the hands or any other segment",
-            unit="N",
-            paper_value=0.0,
-            tolerance=0.0,
-            tolerance_kind="abs",
-            comparison="at_most",
-            metric="non_foot_ground_force_max_n",
-            kind=kind,
-            applies=applies,
-        ),
+        no_fall_check(f"{tag}_pelvis_height", applies, kind),
+        only_feet_touch_check(f"{tag}_only_feet_touch", applies, kind),
     )
 
 
