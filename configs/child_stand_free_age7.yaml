@@ -9,5 +9,5 @@ variant: free
 seed: 0
 params: {age_years: 7}
 controller: {name: stand_pd}
-sim: {duration_s: 2.0, timestep_s: 2.5e-4, ctrl_dt_s: 2.5e-4, integrator: RK4}
+sim: {duration_s: 2.0, timestep_s: 2.0e-3, ctrl_dt_s: 2.0e-3, integrator: RK4}
 output: {video: true}
