@@ -29,20 +29,19 @@ import mujoco
 import numpy as np
 
 from biosim.config import load_config
-from biosim.core import contact
 from biosim.core.checks import evaluate_comparison_checks
 from biosim.core.inverse import PrescribedMotion
 from biosim.core.plots import Panel, time_series_png
-from biosim.core.record import Recorder, RunDirectory, column_names, derive, write_json
+from biosim.core.record import Recorder, RunDirectory, column_names, write_json
 from biosim.core.schema import ExperimentConfig
 from biosim.errors import ConfigError
 from biosim.registry import SYSTEMS
 from biosim.runner import (
     RunResult,
+    add_derived,
     build_model,
     prepare,
     run_experiment,
-    system_signals,
     unique_dir,
 )
 
@@ -315,10 +314,7 @@ def _probe(cfg: ExperimentConfig) -> tuple[mujoco.MjModel, dict[str, np.ndarray]
     recorder = Recorder(model, 1, record_qacc=isinstance(controller, PrescribedMotion))
     recorder.sample(data)
     arrays = recorder.arrays()
-    arrays.update(derive(model, arrays, system_signals(entry, model, cfg)))
-    if entry.contact_groups is not None:
-        groups = entry.contact_groups(cfg.params, cfg.variant)
-        arrays.update(contact.stance_signals(arrays, groups))
+    add_derived(entry, model, cfg, arrays)
     telemetry = getattr(controller, "telemetry", None)
     if callable(telemetry):
         try:

@@ -40,7 +40,7 @@ from biosim.core.schema import (
 from biosim.errors import ConfigError
 from biosim.registry import SYSTEMS, SystemEntry
 
-__all__ = ["apply_overrides", "load_config", "read_yaml_file", "resolve", "set_key"]
+__all__ = ["apply_overrides", "check_keys", "load_config", "read_yaml_file", "resolve", "set_key"]
 
 
 _TOP_KEYS = ("system", "variant", "seed", "params", "initial", "controller", "sim", "output")
@@ -126,6 +126,14 @@ def set_key(data: dict[str, Any], key: str, value: Any) -> None:
     node[keys[-1]] = value
 
 
+def check_keys(d: Mapping[str, Any], known: Sequence[str], where: str = "") -> None:
+    """Refuse a key of ``d`` that is not in ``known``, naming it (under ``where``) and them."""
+    for k in d:
+        if k not in known:
+            key = f"{where}.{k}" if where else str(k)
+            raise ConfigError(key, d[k], "no such key; known keys: " + ", ".join(known))
+
+
 def _merge(defaults: Mapping[str, Any], given: Any) -> Any:
     if given is None:
         return dict(defaults)
@@ -136,9 +144,7 @@ def _merge(defaults: Mapping[str, Any], given: Any) -> Any:
 
 def resolve(data: Mapping[str, Any], source: str = "") -> ExperimentConfig:
     """Validate a config mapping against the registry into an :class:`ExperimentConfig`."""
-    for k in data:
-        if k not in _TOP_KEYS:
-            raise ConfigError(str(k), data[k], "no such key; known keys: " + ", ".join(_TOP_KEYS))
+    check_keys(data, _TOP_KEYS)
     system = data.get("system")
     if not isinstance(system, str) or system not in SYSTEMS:
         raise ConfigError("system", system, "one of " + ", ".join(sorted(SYSTEMS)))

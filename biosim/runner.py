@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 
 from biosim.core import contact
-from biosim.core.checks import evaluate_checks
+from biosim.core.checks import evaluate_checks, failed_gates
 from biosim.core.controller import Controller
 from biosim.core.inverse import PrescribedMotion
 from biosim.core.loop import simulate
@@ -110,11 +110,28 @@ def _given(cfg: ExperimentConfig, *sections: str) -> str:
     return ", ".join(out) if out else f"the default {' and '.join(sections)}"
 
 
-def system_signals(entry: SystemEntry, model: mujoco.MjModel, cfg: ExperimentConfig) -> dict:
-    """The system's own derived signals plus, where it declares contact groups, GRF/COP/ZMP."""
+def add_derived(
+    entry: SystemEntry, model: mujoco.MjModel, cfg: ExperimentConfig, arrays: dict
+) -> None:
+    """Add to a run's recorded ``arrays`` what :func:`~biosim.core.record.derive` computes
+    from them with :func:`system_signals`, then, where the system declares contact groups,
+    the stance signals of :func:`~biosim.core.contact.stance_signals`."""
+    groups = entry.contact_groups(cfg.params, cfg.variant) if entry.contact_groups else None
+    arrays.update(derive(model, arrays, system_signals(entry, model, cfg, groups)))
+    if groups is not None:
+        arrays.update(contact.stance_signals(arrays, groups))
+
+
+def system_signals(
+    entry: SystemEntry,
+    model: mujoco.MjModel,
+    cfg: ExperimentConfig,
+    groups: contact.ContactGroups | None = None,
+) -> dict:
+    """The system's own derived signals plus, for its contact ``groups`` (where it declares
+    them), GRF/COP/ZMP."""
     out = dict(entry.signals(model, cfg.params, cfg.variant))
-    if entry.contact_groups is not None:
-        groups = entry.contact_groups(cfg.params, cfg.variant)
+    if groups is not None:
         for name, fn in contact.signals(model, groups).items():
             if name in out:
                 raise BuildError(
@@ -263,7 +280,7 @@ def run_experiment(
     prescribed = isinstance(controller, PrescribedMotion)
     check_resources(cfg, model, prescribed)
     if not write:
-        return _simulate_and_write(cfg, entry, xml, model, data, controller, None, None, progress)
+        return _simulate_and_write(cfg, entry, xml, model, data, controller, None, False, progress)
     final, created = claim_run_dir(final, key, value, unique=not explicit)
     try:
         result = _simulate_and_write(
@@ -283,7 +300,7 @@ def _simulate_and_write(
     data: mujoco.MjData,
     controller: Controller,
     final: Path | None,
-    want_video: bool | None,
+    want_video: bool,
     progress: bool,
     t_start: float | None = None,
     verbose: bool = False,
@@ -295,10 +312,7 @@ def _simulate_and_write(
     outcome = simulate(model, data, controller, cfg.sim, recorder, progress=progress)
 
     arrays = recorder.arrays()
-    arrays.update(derive(model, arrays, system_signals(entry, model, cfg)))
-    groups = entry.contact_groups(cfg.params, cfg.variant) if entry.contact_groups else None
-    if groups is not None:
-        arrays.update(contact.stance_signals(arrays, groups))
+    add_derived(entry, model, cfg, arrays)
     run = RunData(
         config=cfg,
         params=cfg.params,
@@ -323,7 +337,6 @@ def _simulate_and_write(
             _optional_output("plots", entry.plots, run, tmp)
         if entry.extras is not None:
             _optional_output("extra files", entry.extras, run, tmp)
-        want_video = cfg.output.video if want_video is None else want_video
         n_frames = 0
         if want_video:
             from biosim.core.render import frame_indices, render_frames, write_video
@@ -391,8 +404,7 @@ def _metrics(entry: SystemEntry, run: RunData, outcome: Any) -> dict[str, Any]:
         ]
     else:
         out["paper_checks"] = evaluate_checks(entry.paper_checks, run, out["results"])
-    gates = [c for c in out["paper_checks"] if c["kind"] == "gate"]
-    out["gates_passed"] = all(c["passed"] for c in gates)
+    out["gates_passed"] = not failed_gates(out["paper_checks"])
     return out
 
 

@@ -56,7 +56,7 @@ from pathlib import Path
 from typing import Any
 
 from biosim.compare import flatten_metrics
-from biosim.config import read_yaml_file, resolve, set_key
+from biosim.config import check_keys, read_yaml_file, resolve, set_key
 from biosim.core.record import reserve_run_dir, to_json
 from biosim.core.schema import ExperimentConfig
 from biosim.errors import BuildError, ConfigError, echo, one_line
@@ -163,13 +163,6 @@ def _mapping(value: Any, key: str, what: str) -> dict[str, Any]:
     return dict(value)
 
 
-def _check_keys(d: Mapping[str, Any], known: Sequence[str], where: str) -> None:
-    for k in d:
-        if k not in known:
-            key = f"{where}.{k}" if where else str(k)
-            raise ConfigError(key, d[k], "no such key; known keys: " + ", ".join(known))
-
-
 def _dotted(key: str, where: str) -> str:
     parts = key.split(".")
     if not all(p.strip() for p in parts):
@@ -183,7 +176,7 @@ def _number(v: Any) -> bool:
 
 def _samples(block: Any, where: str, latin: bool) -> list[dict[str, Any]]:
     block = _mapping(block, where, "a mapping with n, seed and ranges: {key: [lo, hi]}")
-    _check_keys(block, _SAMPLE_KEYS, where)
+    check_keys(block, _SAMPLE_KEYS, where)
     n, seed = block.get("n"), block.get("seed", 0)
     if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= MAX_CASES:
         raise ConfigError(f"{where}.n", n, f"a number of samples in [1, {MAX_CASES}]")
@@ -212,7 +205,7 @@ def expand_cases(spec: Mapping[str, Any]) -> tuple[tuple[str, ...], list[tuple[s
     Raises:
         ConfigError: unknown keys, malformed blocks, a key in two blocks, too many cases.
     """
-    _check_keys(spec, _TOP_KEYS, "")
+    check_keys(spec, _TOP_KEYS, "")
     blocks: list[list[tuple[str, dict[str, Any]]]] = []  # per block: (name part, overrides)
     owner: dict[str, str] = {}
 
@@ -231,7 +224,7 @@ def expand_cases(spec: Mapping[str, Any]) -> tuple[tuple[str, ...], list[tuple[s
         for i, c in enumerate(cases):
             where = f"cases.{i}"
             c = _mapping(c, where, "a mapping with name and set")
-            _check_keys(c, _CASE_KEYS, where)
+            check_keys(c, _CASE_KEYS, where)
             name = c.get("name")
             if not isinstance(name, str) or not name.strip() or name in names:
                 raise ConfigError(f"{where}.name", name, "a unique non-empty case name")
@@ -332,7 +325,7 @@ def plan_sweep(
                 "", str(path), "a YAML mapping with keys " + ", ".join(_TOP_KEYS)
             ) from None
         raise
-    _check_keys(spec, _TOP_KEYS, "")
+    check_keys(spec, _TOP_KEYS, "")
     base_rel = spec.get("base")
     if not isinstance(base_rel, str) or not base_rel.strip():
         raise ConfigError(
@@ -409,7 +402,7 @@ def plan_sweep(
 
 def _check_plot(plot: Any, axes: Sequence[str]) -> dict[str, Any]:
     plot = _mapping(plot, "plot", "a mapping with metrics, x and optional y")
-    _check_keys(plot, _PLOT_KEYS, "plot")
+    check_keys(plot, _PLOT_KEYS, "plot")
     metrics = plot.get("metrics")
     if isinstance(metrics, str):
         metrics = [metrics]
@@ -451,9 +444,17 @@ def _case_worker(data: dict[str, Any], source: str, run_dir: str, video: bool) -
         res = run_experiment(cfg, out_dir=run_dir, video=video, progress=False)
         status, error = ("diverged", str(res.diverged)) if res.diverged else ("ok", "")
     except Exception as exc:  # noqa: BLE001 - one case's failure is recorded, never fatal
-        status = "failed"
-        error = one_line(f"{type(exc).__name__}: {exc}", 400)
+        return _failed(exc, time.perf_counter() - t0)
     return {"status": status, "error": error, "wall_s": time.perf_counter() - t0}
+
+
+def _failed(exc: BaseException, wall_s: float | None = None) -> dict[str, Any]:
+    """The outcome of a case that raised ``exc`` (or whose worker died of it)."""
+    return {
+        "status": "failed",
+        "error": one_line(f"{type(exc).__name__}: {exc}", 400),
+        "wall_s": wall_s,
+    }
 
 
 def _ray_case(data: dict[str, Any], source: str, run_dir: str, video: bool) -> dict[str, Any]:
@@ -599,11 +600,7 @@ def _run_pool(todo: list[SweepCase], args_of: Callable, done: Callable, workers:
                 try:
                     outcome = f.result()
                 except Exception as exc:  # noqa: BLE001 - a worker that died (killed, OOM)
-                    outcome = {
-                        "status": "failed",
-                        "error": one_line(f"{type(exc).__name__}: {exc}", 400),
-                        "wall_s": None,
-                    }
+                    outcome = _failed(exc)
                 done(c, outcome)
     except BaseException:
         pool.shutdown(wait=True, cancel_futures=True)  # workers clean up their own run dirs
@@ -636,11 +633,7 @@ def _run_ray(
                 try:
                     outcome = ray.get(ref)
                 except Exception as exc:  # noqa: BLE001 - a task whose worker died
-                    outcome = {
-                        "status": "failed",
-                        "error": one_line(f"{type(exc).__name__}: {exc}", 400),
-                        "wall_s": None,
-                    }
+                    outcome = _failed(exc)
                 done(c, outcome)
     except BaseException:
         for ref in list(locals().get("pending", {})):

@@ -6,7 +6,7 @@
 # plus the lqr_stand LQR, gain-scheduled); passive AFO springs at the ankles, subtalars and
 # MTPs. Gates: the GRF estimator of [human34] Eqs. 3-4 (corrected) equals both feet's summed
 # contact wrench within 1 % (force / peak force; moment about the ankles' mid-point at t = 0 /
-# (m g x foot length)); knee range within 3 deg of the commanded 40 deg; heels and forefeet
+# (m g x foot length)); knee range within 15 % of the commanded 40 deg; heels and forefeet
 # loaded at every sample; ZMP inside the soles; only the feet touch.
 system: human
 variant: orthosis

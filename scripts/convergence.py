@@ -48,6 +48,7 @@ import numpy as np  # noqa: E402
 
 from biosim.compare import flatten_metrics  # noqa: E402
 from biosim.config import load_config  # noqa: E402
+from biosim.core.checks import failed_gates  # noqa: E402
 from biosim.core.inverse import PrescribedMotion  # noqa: E402
 from biosim.errors import BiosimError  # noqa: E402
 from biosim.registry import SYSTEMS  # noqa: E402
@@ -127,7 +128,7 @@ def run_at(
         wall_s=wall,
         realtime_factor=float(res.run.time[-1]) / wall if wall > 0 and len(res.run.time) else None,
         gates_passed=bool(res.metrics["gates_passed"]) and not res.diverged,
-        failed_gates=[c["name"] for c in res.checks if c["kind"] == "gate" and not c["passed"]],
+        failed_gates=failed_gates(res.checks),
         metrics=flatten_metrics(res.metrics.get("results")),
     )
     row["_time"] = np.asarray(res.run.time)

@@ -90,16 +90,13 @@ class PaperCheck:
             # The quantity exists but the run cannot give it (e.g. no full oscillation in a
             # short run): not applicable, rather than a failed gate.
             return self.not_evaluated("not applicable: the run gives no value (NaN)")
-        return self._row(ref, sim, _passes(self, sim, ref), "")
+        return _check_row(self, ref, sim, _passes(self, sim, ref), "")
 
     def not_evaluated(self, note: str) -> dict[str, Any]:
         """The row of a check that was not evaluated (a diverged run, a quantity the run cannot
         give): ``passed`` is ``False``, ``evaluated`` is ``False``, ``note`` says why."""
         ref = math.nan if self.expected else float(self.paper_value)
-        return {**self._row(ref, math.nan, False, note), "evaluated": False}
-
-    def _row(self, ref: float, sim: float, passed: bool, note: str) -> dict[str, Any]:
-        return {**_check_row(self, ref, sim, passed, note), "evaluated": True}
+        return _check_row(self, ref, math.nan, False, note, evaluated=False)
 
 
 def _passes(check: Any, sim: float, ref: float) -> bool:
@@ -114,7 +111,9 @@ def _passes(check: Any, sim: float, ref: float) -> bool:
     return sim <= ref + tol_abs
 
 
-def _check_row(check: Any, ref: float, sim: float, passed: bool, note: str) -> dict[str, Any]:
+def _check_row(
+    check: Any, ref: float, sim: float, passed: bool, note: str, evaluated: bool = True
+) -> dict[str, Any]:
     """One row of a check table (``metrics.json`` ``paper_checks``, ``comparison.json``)."""
     err = (sim - ref) / ref if ref != 0.0 and math.isfinite(ref) else math.nan
     return {
@@ -131,6 +130,7 @@ def _check_row(check: Any, ref: float, sim: float, passed: bool, note: str) -> d
         "tolerance_kind": check.tolerance_kind,
         "passed": bool(passed),
         "note": note,
+        "evaluated": evaluated,
     }
 
 
@@ -246,17 +246,12 @@ class ComparisonCheck:
             )
             sim = self.value(result_a, result_b)
         except Exception as exc:  # noqa: BLE001 - a broken measurement is reported, not fatal
-            return self._row(math.nan, math.nan, False, f"not measurable: {exc}")
-        return self._row(ref, sim, _passes(self, sim, ref), "")
+            return _check_row(self, math.nan, math.nan, False, f"not measurable: {exc}")
+        return _check_row(self, ref, sim, _passes(self, sim, ref), "")
 
     def not_evaluated(self, why: str) -> dict[str, Any]:
         """The row of a check that was not evaluated (``evaluated`` is ``False``)."""
-        return self._row(math.nan, math.nan, False, f"not evaluated: {why}", evaluated=False)
-
-    def _row(
-        self, ref: float, sim: float, passed: bool, note: str, evaluated: bool = True
-    ) -> dict[str, Any]:
-        return {**_check_row(self, ref, sim, passed, note), "evaluated": evaluated}
+        return _check_row(self, math.nan, math.nan, False, f"not evaluated: {why}", evaluated=False)
 
 
 def _number(result: Mapping[str, Any], metric: str, which: str) -> float:

@@ -109,7 +109,7 @@ def simulate(
     n_ctrl = sim.n_control_steps
     telemetry = controller.telemetry if isinstance(controller, HasTelemetry) else None
     warn_counts = data.warning.number  # a live view of MuJoCo's warning counters
-    ctrl_view = data.ctrl
+    ctrl_view = data.ctrl if model.nu else None
     chunk = max(1, n_ctrl // 200)
     bar = tqdm(
         total=n_ctrl,
@@ -125,7 +125,7 @@ def simulate(
     try:
         for i in range(n_ctrl):  # noqa: B007 - i is read after the loop
             ctrl = controller(model, data)
-            if model.nu:
+            if ctrl_view is not None:
                 ctrl_view[:] = ctrl
             recorder.sample(data, telemetry)
             mujoco.mj_step(model, data, n_sub)
@@ -215,8 +215,6 @@ def prescribe(
             mujoco.mj_rnePostConstraint(model, data)
             recorder.sample(data, telemetry)
             bar.update(1)
-        else:
-            i = n
     finally:
         bar.close()
     return LoopOutcome(diverged, i, _time.perf_counter() - wall0)

@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from biosim.core.record import replay
+from biosim.core.record import RAW_FIELDS, replay
 from biosim.core.schema import CameraConfig
 from biosim.errors import ConfigError
 
@@ -85,8 +85,6 @@ def _name_list(names: list[str], limit: int = 20) -> str:
 MIN_FRAMES_PER_WORKER = 24
 #: Frames per task sent to a worker: the unit of ordering, progress and memory in flight.
 BLOCK_FRAMES = 8
-#: The recorded arrays :func:`~biosim.core.record.replay` reads (all a worker is sent).
-_REPLAY_KEYS = ("time", "qpos", "qvel", "act", "ctrl", "qfrc_applied")
 
 
 def available_cores() -> int:
@@ -242,7 +240,8 @@ def _parallel_frames(
     ctx = multiprocessing.get_context("spawn")  # an EGL context does not survive fork
     # Only the recorded samples the frames show, renumbered 0..n-1.
     needed, local = np.unique(indices, return_inverse=True)
-    sent = {k: np.ascontiguousarray(arrays[k][needed]) for k in _REPLAY_KEYS if k in arrays}
+    # A worker is sent only the raw fields replay() reads.
+    sent = {k: np.ascontiguousarray(arrays[k][needed]) for k in RAW_FIELDS if k in arrays}
     blocks = [local[s : s + BLOCK_FRAMES].tolist() for s in range(0, len(local), BLOCK_FRAMES)]
     tasks, results = ctx.Queue(), ctx.Queue()
     init = (model, sent, *init_args)

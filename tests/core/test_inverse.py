@@ -152,6 +152,16 @@ class _Sinusoid:
         return q, self.amp * self.w * np.array([c, -c]), -self.amp * self.w**2 * np.array([s, -s])
 
 
+def _assert_torques_reproduce_qacc(model, arrays, derived, samples) -> None:
+    """Forward dynamics with the derived actuator forces gives back each sample's qacc."""
+    fwd = mujoco.MjData(model)
+    for i in samples:
+        fwd.qpos[:], fwd.qvel[:] = arrays["qpos"][i], arrays["qvel"][i]
+        fwd.ctrl[:] = derived["actuator_force"][i]
+        mujoco.mj_forward(model, fwd)
+        np.testing.assert_allclose(fwd.qacc, arrays["qacc"][i], atol=1e-8)
+
+
 def test_prescribed_run_mode_records_qacc_and_rederives() -> None:
     """The loop imposes every sample; derive() recomputes torques from the recorded qacc."""
     model = mujoco.MjModel.from_xml_string(CHAIN)
@@ -166,12 +176,7 @@ def test_prescribed_run_mode_records_qacc_and_rederives() -> None:
     np.testing.assert_allclose(arrays["time"], np.arange(101) * 1e-2, atol=1e-12)
     derived = derive(model, arrays, {})
     # Independent: the same torques by forward dynamics M(q) qacc + bias = tau at each sample.
-    fwd = mujoco.MjData(model)
-    for i in (0, 37, 100):
-        fwd.qpos[:], fwd.qvel[:] = arrays["qpos"][i], arrays["qvel"][i]
-        fwd.ctrl[:] = derived["actuator_force"][i]
-        mujoco.mj_forward(model, fwd)
-        np.testing.assert_allclose(fwd.qacc, arrays["qacc"][i], atol=1e-8)
+    _assert_torques_reproduce_qacc(model, arrays, derived, (0, 37, 100))
     assert derived["joint_reaction_world"].shape == (101, 2, 6)
     # A do-nothing baseline (zero torques) would not produce this motion.
     assert np.abs(derived["actuator_force"]).max() > 1.0
@@ -222,12 +227,7 @@ def test_gait_table_playback_through_inverse_dynamics() -> None:
     np.testing.assert_allclose(np.degrees(arrays["qpos"][0]), [20, -5], atol=1e-9)
     np.testing.assert_allclose(np.degrees(arrays["qpos"][20]), [0, -5], atol=1e-9)
     derived = derive(model, arrays, {})
-    fwd = mujoco.MjData(model)
-    for i in (5, 50, 93):
-        fwd.qpos[:], fwd.qvel[:] = arrays["qpos"][i], arrays["qvel"][i]
-        fwd.ctrl[:] = derived["actuator_force"][i]
-        mujoco.mj_forward(model, fwd)
-        np.testing.assert_allclose(fwd.qacc, arrays["qacc"][i], atol=1e-8)
+    _assert_torques_reproduce_qacc(model, arrays, derived, (5, 50, 93))
     with pytest.raises(ValueError, match="no joint named 'ankle'"):
         inverse.JointTrajectoryMotion(model, ["ankle"], traj.evaluate)
 

@@ -390,8 +390,9 @@ class GaitTracker:
         reach = params.limb_length_mm
         self._l_xi = reach - lev_b.length_mm  # fork tip at the rest reach (see README)
         self._theta_rest = theta_rest
-        # m_xi = m1 + m2 + m3 + m4 (segments) [C].
-        self._m_xi = params.m1_g + params.m2_g + params.m3_g + params.m4_g
+        # m_xi = m1 + m2 + m3 + m4 (segments) [C]; the fork's inertia r^2 m_xi, once.
+        m_xi = params.m1_g + params.m2_g + params.m3_g + params.m4_g
+        self._inertia_xi = MUSCLE_RADIUS_MM**2 * m_xi
 
     def _posture(self, phi: np.ndarray) -> np.ndarray:
         return self.ref.posture(phi)
@@ -440,8 +441,7 @@ class GaitTracker:
         before, now, after = (self._sample(t + k * h) for k in (-1, 0, 1))
         self._now = now
         th_dd = (after.theta - 2 * now.theta + before.theta) / (h * h)
-        inertia = MUSCLE_RADIUS_MM**2 * self._m_xi
-        self._f_t = inertia * th_dd / (now.fork[1] + now.fork[2])
+        self._f_t = self._inertia_xi * th_dd / (now.fork[1] + now.fork[2])
         phi = (before.ik.phi, now.ik.phi, after.ik.phi)
         lengths = (before.lengths, now.lengths, after.lengths)
         return self.law(model, data, phi, lengths, h)

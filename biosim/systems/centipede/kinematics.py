@@ -29,8 +29,12 @@ def forward(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
     Returns:
         (3,) tip position, mm.
     """
-    c = np.cumsum(phi[1:5])
-    ell = np.asarray(links, dtype=float)
+    return _forward(np.asarray(phi, dtype=float), np.asarray(links, dtype=float))
+
+
+def _forward(phi: np.ndarray, ell: np.ndarray) -> np.ndarray:
+    """:func:`forward` of float arrays (the body :class:`IKSolver` shares)."""
+    c = phi[1:5].cumsum()  # np.cumsum without its dispatch
     s = float(ell @ np.cos(c))
     return np.array([math.sin(phi[0]) * s, float(ell @ np.sin(c)), math.cos(phi[0]) * s])
 
@@ -41,11 +45,15 @@ def jacobian(phi: Sequence[float], links: Sequence[float]) -> np.ndarray:
     J[:, 0] = (cos phi0 S, 0, -sin phi0 S); J[:, j] = (-sin phi0 S_j, C_j, -cos phi0 S_j) with
     S_j = sum_{i>=j} l_i sin c_i and C_j = sum_{i>=j} l_i cos c_i.
     """
-    c = np.cumsum(phi[1:5])
-    ell = np.asarray(links, dtype=float)
+    return _jacobian(np.asarray(phi, dtype=float), np.asarray(links, dtype=float))
+
+
+def _jacobian(phi: np.ndarray, ell: np.ndarray) -> np.ndarray:
+    """:func:`jacobian` of float arrays (the body :class:`IKSolver` shares)."""
+    c = phi[1:5].cumsum()
     ls, lc = ell * np.sin(c), ell * np.cos(c)
-    s_tail = np.cumsum(ls[::-1])[::-1]  # S_j, j = 1..4
-    c_tail = np.cumsum(lc[::-1])[::-1]  # C_j
+    s_tail = ls[::-1].cumsum()[::-1]  # S_j, j = 1..4
+    c_tail = lc[::-1].cumsum()[::-1]  # C_j
     s0, c0 = math.sin(phi[0]), math.cos(phi[0])
     J = np.empty((3, 5))
     J[:, 0] = (c0 * c_tail[0], 0.0, -s0 * c_tail[0])
@@ -144,26 +152,12 @@ class IKSolver:
         self._eye5 = np.eye(5)
 
     def forward(self, phi: np.ndarray) -> np.ndarray:
-        """:func:`forward` (same operations)."""
-        c = phi[1:5].cumsum()  # np.cumsum without its dispatch
-        ell = self._ell
-        s = float(ell @ np.cos(c))
-        return np.array([math.sin(phi[0]) * s, float(ell @ np.sin(c)), math.cos(phi[0]) * s])
+        """:func:`forward` of a float array (the same body)."""
+        return _forward(phi, self._ell)
 
     def jacobian(self, phi: np.ndarray) -> np.ndarray:
-        """:func:`jacobian` (same operations)."""
-        c = phi[1:5].cumsum()  # np.cumsum without its dispatch
-        ell = self._ell
-        ls, lc = ell * np.sin(c), ell * np.cos(c)
-        s_tail = ls[::-1].cumsum()[::-1]
-        c_tail = lc[::-1].cumsum()[::-1]
-        s0, c0 = math.sin(phi[0]), math.cos(phi[0])
-        J = np.empty((3, 5))
-        J[:, 0] = (c0 * c_tail[0], 0.0, -s0 * c_tail[0])
-        J[0, 1:] = -s0 * s_tail
-        J[1, 1:] = c_tail
-        J[2, 1:] = -c0 * s_tail
-        return J
+        """:func:`jacobian` of a float array (the same body)."""
+        return _jacobian(phi, self._ell)
 
     def damped_pinv(self, J: np.ndarray) -> np.ndarray:
         """:func:`damped_pinv` (same operations)."""

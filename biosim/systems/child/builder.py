@@ -83,6 +83,72 @@ def _colour(i: int) -> tuple[float, ...]:
     return _RIGHT
 
 
+def _no_contact_spec(p: ChildParams) -> mujoco.MjSpec:
+    """Spec with gravity, a light and a drawn-only floor, contacts disabled (the fixed-foot
+    chain and the prosthesis rig have no contact geometry)."""
+    spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
+    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    spec_utils.add_light(spec, (0.0, -2.0, 3.0))
+    floor = spec_utils.add_floor(spec, size=3.0, name=names.FLOOR)
+    floor.contype = 0
+    floor.conaffinity = 0
+    return spec
+
+
+def _link(body: mujoco.MjsBody, name: str, start, end, colour, radius: float = 0.012) -> None:
+    """A drawn, massless, non-colliding capsule from ``start`` to ``end`` (body frame)."""
+    body.add_geom(
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[*(float(c) for c in start), *(float(c) for c in end)],
+        size=[radius, 0, 0],
+        rgba=list(colour),
+        mass=0.0,
+        contype=0,
+        conaffinity=0,
+    )
+
+
+def _tilt_inertia(body: mujoco.MjsBody, angle_y_rad: float) -> None:
+    """Rotate the body's principal inertia frame by ``angle_y_rad`` about y."""
+    a = angle_y_rad / 2.0
+    body.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
+
+
+def _hinge(body: mujoco.MjsBody, name: str, axis, range_rad, **kw) -> None:
+    """A limited hinge ``name`` on ``body`` (range in rad; ``kw``: further joint attributes)."""
+    body.add_joint(
+        name=name,
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=list(axis),
+        range=list(range_rad),
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        **kw,
+    )
+
+
+def _range_rad(joint: str) -> list[float]:
+    """:data:`JOINT_RANGE_DEG` of ``joint`` (its name without the ``_l`` / ``_r``), in rad."""
+    return [math.radians(v) for v in JOINT_RANGE_DEG[joint[:-2]]]
+
+
+def _sagittal_motors(spec: mujoco.MjSpec, p: ChildParams, info: str, skip=()) -> None:
+    """A +-``motor_limit_n_m`` hinge motor on each leg's hip, knee and ankle (not ``skip``);
+    ``info`` is the actuator's note, ``{joint}`` replaced by the joint's name."""
+    for leg in ("l", "r"):
+        for jname in names.sagittal(leg):
+            if jname in skip:
+                continue
+            spec_utils.add_joint_motor(
+                spec,
+                names.motor(jname),
+                jname,
+                -p.motor_limit_n_m,
+                p.motor_limit_n_m,
+                "child.builder: " + info.format(joint=jname),
+            )
+
+
 def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     """Build the chain.
 
@@ -108,13 +174,7 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     if variant == "free":
         return build_free(params)
     p = params
-    spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
-    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    spec_utils.add_light(spec, (0.0, -2.0, 3.0))
-    floor = spec_utils.add_floor(spec, size=3.0, name=names.FLOOR)
-    floor.contype = 0
-    floor.conaffinity = 0
-
+    spec = _no_contact_spec(p)
     offsets = chain_offsets_m(p)
     table = body_table(p)
     spec.worldbody.add_site(
@@ -124,49 +184,24 @@ def build(params: ChildParams, variant: str = "fixed_foot") -> mujoco.MjSpec:
     for i, (jname, bname) in enumerate(zip(names.JOINTS, names.BODIES, strict=True)):
         data = table[i]
         body = parent.add_body(name=bname, pos=list(offsets[i]))
-        lo, hi = JOINT_RANGE_DEG[jname[:-2]]
-        body.add_joint(
-            name=jname,
-            type=mujoco.mjtJoint.mjJNT_HINGE,
-            axis=list(AXES[i]),
-            range=[math.radians(lo), math.radians(hi)],
-            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-        )
+        _hinge(body, jname, AXES[i], _range_rad(jname))
         spec_utils.set_inertia(body, data.mass_kg, data.com_m, data.inertia_kg_m2)
         if data.axis_angle_y_rad:
-            a = data.axis_angle_y_rad / 2.0
-            body.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
+            _tilt_inertia(body, data.axis_angle_y_rad)
         # The link to the next joint (or to the toe tip R): drawn, massless.
         nxt = offsets[i + 1]
         if float(sum(c * c for c in nxt)) > 0:
-            body.add_geom(
-                name=f"{bname}_link",
-                type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                fromto=[0.0, 0.0, 0.0, *[float(c) for c in nxt]],
-                size=[0.02 if bname == "pelvis" else 0.012, 0, 0],
-                rgba=list(_colour(i)),
-                mass=0.0,
-                contype=0,
-                conaffinity=0,
-            )
+            radius = 0.02 if bname == "pelvis" else 0.012
+            _link(body, f"{bname}_link", (0.0, 0.0, 0.0), nxt, _colour(i), radius)
         body.add_site(name=names.end_site(bname), pos=list(nxt), size=[0.006, 0, 0])
         parent = body
     pelvis = spec.body("pelvis")
     hat = table[names.BODIES.index("pelvis")]
     pelvis.add_site(name=names.HAT_COM, pos=list(hat.com_m), size=[0.03, 0, 0])
     spec.body("toes_r").add_site(name=names.TOE_TIP_R, pos=list(offsets[-1]), size=[0.006, 0, 0])
-    for leg in ("l", "r"):
-        for jname in names.sagittal(leg):
-            if variant == "orthosis" and jname == names.knee("r"):
-                continue  # the cables drive this knee
-            spec_utils.add_joint_motor(
-                spec,
-                names.motor(jname),
-                jname,
-                -p.motor_limit_n_m,
-                p.motor_limit_n_m,
-                f"child.builder: sagittal moment at {jname} (inverse dynamics)",
-            )
+    # In the orthosis variant the cables drive the right knee: no motor there.
+    skip = (names.knee("r"),) if variant == "orthosis" else ()
+    _sagittal_motors(spec, p, "sagittal moment at {joint} (inverse dynamics)", skip)
     if variant == "orthosis":
         add_orthosis(spec, p)
     return spec
@@ -292,46 +327,27 @@ def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
     absorber's return spring (rest at s = 0) and viscous damper.
     """
     p = params
-    spec = spec_utils.new_spec(names.MODEL, gravity=(0.0, 0.0, -p.gravity_m_per_s2))
-    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    spec_utils.add_light(spec, (0.0, -2.0, 3.0))
-    floor = spec_utils.add_floor(spec, size=3.0, name=names.FLOOR)
-    floor.contype = 0
-    floor.conaffinity = 0
+    spec = _no_contact_spec(p)
     rows = {b.name: b for b in body_table(p)}
     L = p.length_m
     hip_z = sum(L(k) for k in ("L_2", "L_3", "L_4", "L_5", "L_6", "L_7"))
     hip_stack = L("L_9") + L("L_10")  # I -> K
     knee_stack = L("L_12")  # L -> M
     thigh = spec.worldbody.add_body(name="thigh_r", pos=[0.0, -L("L_8") / 2.0, hip_z])
-    thigh.add_joint(
-        name=names.hip("r"),
-        type=mujoco.mjtJoint.mjJNT_HINGE,
-        axis=list(AXES[names.JOINTS.index(names.hip("r"))]),
-        range=[math.radians(v) for v in JOINT_RANGE_DEG["hip_flexion"]],
-        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+    _hinge(
+        thigh, names.hip("r"), AXES[names.JOINTS.index(names.hip("r"))], _range_rad(names.hip("r"))
     )
     data = rows["thigh_r"]
     com = (data.com_m[0], data.com_m[1], data.com_m[2] - hip_stack)
     spec_utils.set_inertia(thigh, data.mass_kg, com, data.inertia_kg_m2)
     knee_z = -(hip_stack + L("L_11"))
-    thigh.add_geom(
-        name="thigh_r_link",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, knee_z],
-        size=[0.012, 0, 0],
-        rgba=list(_RIGHT),
-        mass=0.0,
-        contype=0,
-        conaffinity=0,
-    )
+    _link(thigh, "thigh_r_link", (0.0, 0.0, 0.0), (0.0, 0.0, knee_z), _RIGHT)
     shank = thigh.add_body(name="shank_r", pos=[0.0, 0.0, knee_z])
-    shank.add_joint(
-        name=names.knee("r"),
-        type=mujoco.mjtJoint.mjJNT_HINGE,
-        axis=list(AXES[names.JOINTS.index(names.knee("r"))]),
-        range=[math.radians(p.extension_stop_deg), math.radians(JOINT_RANGE_DEG["knee_angle"][1])],
-        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+    _hinge(
+        shank,
+        names.knee("r"),
+        AXES[names.JOINTS.index(names.knee("r"))],
+        (math.radians(p.extension_stop_deg), _range_rad(names.knee("r"))[1]),
         solref_limit=list(STOP_SOLREF),
         solimp_limit=list(HARD_SOLIMP),
     )
@@ -339,42 +355,14 @@ def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
     com = (data.com_m[0], data.com_m[1], data.com_m[2] - knee_stack)
     spec_utils.set_inertia(shank, data.mass_kg, com, data.inertia_kg_m2)
     ankle_z = -(knee_stack + L("L_13"))
-    shank.add_geom(
-        name="shank_r_link",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, ankle_z],
-        size=[0.012, 0, 0],
-        rgba=list(_RIGHT),
-        mass=0.0,
-        contype=0,
-        conaffinity=0,
-    )
+    _link(shank, "shank_r_link", (0.0, 0.0, 0.0), (0.0, 0.0, ankle_z), _RIGHT)
     foot = shank.add_body(name="foot_r", pos=[0.0, 0.0, ankle_z])  # rigid prosthetic foot
     data = rows["foot_r"]
     spec_utils.set_inertia(foot, data.mass_kg, data.com_m, data.inertia_kg_m2)
-    a = data.axis_angle_y_rad / 2.0
-    foot.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
+    _tilt_inertia(foot, data.axis_angle_y_rad)
     tip = (L("L_15") + L("L_16"), 0.0, -L("L_14"))
-    foot.add_geom(
-        name="foot_r_link",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0.0, 0.0, 0.0, 0.0, 0.0, tip[2]],
-        size=[0.012, 0, 0],
-        rgba=list(_RIGHT),
-        mass=0.0,
-        contype=0,
-        conaffinity=0,
-    )
-    foot.add_geom(
-        name="toes_r_link",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0.0, 0.0, tip[2], *tip],
-        size=[0.012, 0, 0],
-        rgba=list(_RIGHT),
-        mass=0.0,
-        contype=0,
-        conaffinity=0,
-    )
+    _link(foot, "foot_r_link", (0.0, 0.0, 0.0), (0.0, 0.0, tip[2]), _RIGHT)
+    _link(foot, "toes_r_link", (0.0, 0.0, tip[2]), tip, _RIGHT)
     foot.add_site(name=names.TOE_TIP_R, pos=list(tip), size=[0.006, 0, 0])
     piston = shank.add_body(name=names.ABSORBER_BODY, pos=[0.0, 0.0, -0.05])
     piston.add_joint(
@@ -406,13 +394,12 @@ def build_prosthesis_rig(params: ChildParams) -> mujoco.MjSpec:
         solimp=list(HARD_SOLIMP),
     )
     cam.data[:5] = [0.0, p.cam_c1_m_per_rad, p.cam_c2_m_per_rad2, 0.0, 0.0]
-    lo, hi = JOINT_RANGE_DEG["hip_flexion"]
     kp, kv = p.hip_servo_kp_n_m_per_rad, p.hip_servo_kv_n_m_s_per_rad
     act = spec.add_actuator(
         name=names.HIP_SERVO,
         target=names.hip("r"),
         trntype=mujoco.mjtTrn.mjTRN_JOINT,
-        ctrlrange=[math.radians(lo), math.radians(hi)],
+        ctrlrange=_range_rad(names.hip("r")),
         ctrllimited=True,
         forcerange=[-p.motor_limit_n_m, p.motor_limit_n_m],
         forcelimited=True,
@@ -471,20 +458,12 @@ def build_free(params: ChildParams) -> mujoco.MjSpec:
         com = chain_origin[row_name] + np.asarray(row.com_m) - origin
         spec_utils.set_inertia(body, row.mass_kg, [float(c) for c in com], row.inertia_kg_m2)
         if row.axis_angle_y_rad:
-            a = row.axis_angle_y_rad / 2.0
-            body.iquat = [math.cos(a), 0.0, math.sin(a), 0.0]
-
-    def link(body, name: str, start, end, colour, radius: float = 0.012) -> None:
-        # drawn, massless, non-colliding; start and end in the body frame
-        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                      fromto=[*(float(c) for c in start), *(float(c) for c in end)],
-                      size=[radius, 0, 0], rgba=list(colour), mass=0.0, contype=0,
-                      conaffinity=0)  # fmt: skip
+            _tilt_inertia(body, row.axis_angle_y_rad)
 
     pelvis = spec.worldbody.add_body(name="pelvis", pos=[float(c) for c in pts["H"]])
     pelvis.add_freejoint(name=names.FREE_JOINT)
     inertial(pelvis, "pelvis", pts["H"])
-    link(pelvis, "pelvis_link", np.zeros(3), pts["I"] - pts["H"], _TRUNK, 0.02)
+    _link(pelvis, "pelvis_link", np.zeros(3), pts["I"] - pts["H"], _TRUNK, 0.02)
     hat = rows["pelvis"]
     pelvis.add_site(name=names.HAT_COM, pos=list(hat.com_m), size=[0.03, 0, 0])
     colours = {"l": _LEFT, "r": _RIGHT}
@@ -502,21 +481,14 @@ def build_free(params: ChildParams) -> mujoco.MjSpec:
             body = parent.add_body(
                 name=f"{seg}_{leg}", pos=[float(c) for c in origin - parent_origin]
             )
-            lo, hi = JOINT_RANGE_DEG[jname[:-2]]
-            body.add_joint(
-                name=jname,
-                type=mujoco.mjtJoint.mjJNT_HINGE,
-                axis=list(axes[jname[:-1] + "r"]),
-                range=[math.radians(lo), math.radians(hi)],
-                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-            )
+            _hinge(body, jname, axes[jname[:-1] + "r"], _range_rad(jname))
             inertial(body, f"{seg}_{leg}", origin)
             if nxt is not None:
-                link(body, f"{seg}_{leg}_link", np.zeros(3), pts[nxt] - origin, colours[leg])
+                _link(body, f"{seg}_{leg}_link", np.zeros(3), pts[nxt] - origin, colours[leg])
             parent, parent_origin = body, origin
         foot = parent
-        link(foot, f"heel_{leg}_link", np.zeros(3), heel[leg] - parent_origin, colours[leg])
-        link(foot, f"toe_{leg}_link", heel[leg] - parent_origin, tip - parent_origin, colours[leg])
+        _link(foot, f"heel_{leg}_link", np.zeros(3), heel[leg] - parent_origin, colours[leg])
+        _link(foot, f"toe_{leg}_link", heel[leg] - parent_origin, tip - parent_origin, colours[leg])
         back = heel[leg][0] - p.heel_pad_m
         half = np.array([(tip[0] - back) / 2.0, p.sole_width_m / 2.0, p.sole_thickness_m / 2.0])
         centre = np.array([(tip[0] + back) / 2.0, heel[leg][1], half[2]]) - parent_origin
@@ -532,14 +504,5 @@ def build_free(params: ChildParams) -> mujoco.MjSpec:
         )
         site = names.TOE_TIP_L if leg == "l" else names.TOE_TIP_R
         foot.add_site(name=site, pos=[float(c) for c in tip - parent_origin], size=[0.006, 0, 0])
-    for leg in ("l", "r"):
-        for jname in names.sagittal(leg):
-            spec_utils.add_joint_motor(
-                spec,
-                names.motor(jname),
-                jname,
-                -p.motor_limit_n_m,
-                p.motor_limit_n_m,
-                f"child.builder: sagittal motor at {jname} (free variant)",
-            )
+    _sagittal_motors(spec, p, "sagittal motor at {joint} (free variant)")
     return spec

@@ -48,8 +48,8 @@ class TablePlaybackConfig:
             raise ValueError(f"period_s={self.period_s!r}: 0 (age rule) or at least 0.2 s")
 
 
-def period_of(cfg: TablePlaybackConfig, params: ChildParams) -> float:
-    """The cycle period a playback config gives for ``params`` (s)."""
+def period_of(cfg: TablePlaybackConfig | ThighServoConfig, params: ChildParams) -> float:
+    """The cycle period a playback (or thigh-servo) config gives for ``params`` (s)."""
     return cfg.period_s if cfg.period_s > 0 else cycle_period_s(params.age_years)
 
 
@@ -244,16 +244,7 @@ class OrthosisPlayback(TablePlayback):
 
     def knot_offset_s(self, t: float) -> float:
         """t minus the nearest phase time of either leg (s)."""
-        best = math.inf
-        for traj in (self.playback.right, self.playback.left):
-            period = traj.period_s
-            # the leg reaches phase p at (p / 100 - shift + k) * period
-            f = traj.table.percent / 100.0 - traj.phase_shift
-            d = t - period * (f + np.round(t / period - f))
-            k = int(np.argmin(np.abs(d)))
-            if abs(d[k]) < abs(best):
-                best = float(d[k])
-        return best
+        return float(self.knot_offsets_s(np.array([t]))[0])
 
     def prescribed_state(self, model, t):
         qpos, qvel, qacc = self._base(model, t)
@@ -271,8 +262,8 @@ class OrthosisPlayback(TablePlayback):
         s_t = self.solve.many(qpos, qvel, qacc)[1]
         s_m = self.solve.many(*super().prescribed_states(model, times - h))[1]
         s_p = self.solve.many(*super().prescribed_states(model, times + h))[1]
-        vel = np.mean(((s_p - s_m) / (2.0 * h))[None], axis=0)
-        acc = np.mean(((s_p - 2.0 * s_t + s_m) / h**2)[None], axis=0)
+        vel = (s_p - s_m) / (2.0 * h)
+        acc = (s_p - 2.0 * s_t + s_m) / h**2
         plain = np.flatnonzero(np.abs(self.knot_offsets_s(times)) > h)
         q, v = self.solve.spool_q, self.solve.spool_v
         qpos[plain[:, None], q] = s_t[plain]
@@ -283,12 +274,13 @@ class OrthosisPlayback(TablePlayback):
         return qpos, qvel, qacc
 
     def knot_offsets_s(self, times: np.ndarray) -> np.ndarray:
-        """:meth:`knot_offset_s` of every time of ``times`` (the same operations)."""
+        """:meth:`knot_offset_s` of every time of ``times``."""
         times = np.asarray(times, dtype=float)[:, None]
         best = np.full(len(times), math.inf)
         rows = np.arange(len(times))
         for traj in (self.playback.right, self.playback.left):
             period = traj.period_s
+            # the leg reaches phase p at (p / 100 - shift + k) * period
             f = traj.table.percent / 100.0 - traj.phase_shift
             d = times - period * (f + np.round(times / period - f))
             d = d[rows, np.argmin(np.abs(d), axis=1)]
@@ -371,8 +363,9 @@ class ThighServo:
     def __init__(self, cfg: ThighServoConfig, params: ChildParams, variant: str) -> None:
         if variant != "prosthesis":
             raise ValueError(f"thigh_servo drives the prosthesis rig, not variant {variant!r}")
-        period = cfg.period_s if cfg.period_s > 0 else cycle_period_s(params.age_years)
-        self.playback = Playback(params.age_years, period, interpolant=params.gait_interpolant)
+        self.playback = Playback(
+            params.age_years, period_of(cfg, params), interpolant=params.gait_interpolant
+        )
 
     def reset(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> None:
         self._ctrl = np.zeros(model.nu)

@@ -106,17 +106,13 @@ def signals(model: mujoco.MjModel, params: ChildParams, variant: str) -> dict[st
     """Points of the chain: right toe tip, HAT COM (not on the prosthesis rig), right knee."""
     toe = model.site(names.TOE_TIP_R).id
     knee = model.body(names.body(KNEE_JOINT)).id
+    out = {"toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy()}
+    if variant != "prosthesis":
+        hat = model.site(names.HAT_COM).id
+        out["hat_com_pos_m"] = lambda m, d: d.site_xpos[hat].copy()
+    out["knee_r_pos_m"] = lambda m, d: d.xpos[knee].copy()
     if variant == "prosthesis":
-        return {
-            "toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy(),
-            "knee_r_pos_m": lambda m, d: d.xpos[knee].copy(),
-        }
-    hat = model.site(names.HAT_COM).id
-    out = {
-        "toe_tip_r_pos_m": lambda m, d: d.site_xpos[toe].copy(),
-        "hat_com_pos_m": lambda m, d: d.site_xpos[hat].copy(),
-        "knee_r_pos_m": lambda m, d: d.xpos[knee].copy(),
-    }
+        return out
     if variant == "free":
         # Ground reaction per foot (foot_l, foot_r) from core.contact; only this variant has
         # contact geometry, so the groups are not registered for the whole system.
@@ -176,6 +172,11 @@ def _right_phase(run: RunData) -> np.ndarray:
     return np.asarray(pb.right.phase_at(run.time))
 
 
+def _in_swing(phase: np.ndarray) -> np.ndarray:
+    """Mask of the samples in the right leg's :data:`SWING_WINDOW`."""
+    return (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+
+
 def _full_cycle(run: RunData) -> np.ndarray:
     """Mask of the first full cycle of the run (empty if the run is shorter)."""
     period = period_of(run.config.controller, run.params)
@@ -183,13 +184,13 @@ def _full_cycle(run: RunData) -> np.ndarray:
     return (t >= t[0]) & (t < t[0] + period) if t[-1] - t[0] >= period * (1 - 1e-12) else t < -1
 
 
-def _replay(run: RunData, stride: int = 1):
-    """Yield (index, model, data) with the prescribed state of every ``stride``-th sample
-    imposed and ``mj_inverse`` + ``mj_rnePostConstraint`` done."""
+def _replay(run: RunData):
+    """Yield (index, model, data) with the prescribed state of every sample imposed and
+    ``mj_inverse`` + ``mj_rnePostConstraint`` done."""
     m = run.model
     d = mujoco.MjData(m)
     a = run.arrays
-    for i in range(0, len(run.time), stride):
+    for i in range(len(run.time)):
         d.time = float(run.time[i])
         set_motion(m, d, a["qpos"][i], a["qvel"][i], a["qacc"][i])
         yield i, m, d
@@ -250,8 +251,10 @@ def paper_method_error(run: RunData) -> dict[str, float]:
 
 
 def _force_stats(
-    run: RunData, letter: str, window: np.ndarray, joint: str | None = None
+    run: RunData, letter: str, phase: np.ndarray, joint: str | None = None
 ) -> dict[str, float]:
+    """Reaction force of joint ``letter`` (or ``joint``): its peak in the right swing."""
+    window = _in_swing(phase)
     j = run.model.joint(joint or names.joint(letter)).id
     fw = run.arrays["joint_reaction_world"][:, j, :3]
     fb = run.arrays["joint_reaction_body"][:, j, :3]
@@ -261,7 +264,7 @@ def _force_stats(
     return {
         "peak_n": float(mag[at]),
         "peak_time_s": float(run.time[at]),
-        "peak_phase_percent": float(_right_phase(run)[at]),
+        "peak_phase_percent": float(phase[at]),
         "peak_long_axis_n": float(np.abs(fb[window, 2]).max()),
         "peak_whole_run_n": float(mag.max()),
         "mean_n": float(mag[window].mean()),
@@ -312,7 +315,6 @@ def prosthesis_energy(run: RunData) -> dict[str, float]:
     """
     m = run.model
     d = mujoco.MjData(m)
-    m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
     hip = m.joint(names.hip("r")).dofadr[0]
     sv = m.joint(names.ABSORBER).dofadr[0]
     qpos, qvel, ctrl, t = run.arrays["qpos"], run.arrays["qvel"], run.arrays["ctrl"], run.time
@@ -334,14 +336,17 @@ def prosthesis_energy(run: RunData) -> dict[str, float]:
         ])  # fmt: skip
 
     work, abs_servo = np.zeros(4), 0.0
-    e0 = powers(0, 0)[4]
-    for i in range(n - 1):
-        a, b = powers(i, i), powers(i + 1, i)
-        h = float(t[i + 1] - t[i])
-        work += 0.5 * (a[:4] + b[:4]) * h
-        abs_servo += 0.5 * (abs(a[0]) + abs(b[0])) * h
-    de = float(powers(n - 1, n - 1)[4] - e0)
-    m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_ENERGY)
+    m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
+    try:  # the run's model: the energy flag is on only for this replay
+        e0 = powers(0, 0)[4]
+        for i in range(n - 1):
+            a, b = powers(i, i), powers(i + 1, i)
+            h = float(t[i + 1] - t[i])
+            work += 0.5 * (a[:4] + b[:4]) * h
+            abs_servo += 0.5 * (abs(a[0]) + abs(b[0])) * h
+        de = float(powers(n - 1, n - 1)[4] - e0)
+    finally:
+        m.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_ENERGY)
     w_servo, dissipated, w_limit, w_cam = (float(x) for x in work)
     balance = w_servo + w_limit + w_cam - dissipated - de
     return {
@@ -361,14 +366,14 @@ def prosthesis_metrics(run: RunData) -> dict[str, Any]:
     """Forward prosthesis swing: knee amplitude per cycle, cam residual, hip tracking, energy."""
     p = run.params
     cfg = run.config.controller
-    period = cfg.period_s if cfg.period_s > 0 else period_of(TablePlaybackConfig(), p)
+    period = period_of(cfg, p)
     knee = _deg(run, names.knee("r"))
     hip = _deg(run, names.hip("r"))
     s = run.qpos_of(names.ABSORBER)
     th = np.radians(knee)
     cam = s - (p.cam_c1_m_per_rad * th + p.cam_c2_m_per_rad2 * th**2)
     pb = playback_of(TablePlaybackConfig(period_s=period), p)
-    ref = np.degrees(np.array([pb(t)[0][0] for t in run.time]))
+    ref = np.degrees(pb.states(run.time)[0][:, 0])  # Table I's right hip, every sample
     out: dict[str, Any] = {"age_years": p.age_years, "period_s": period}
     if run.time[-1] - run.time[0] >= period * (1 - 1e-9):
         last = _last_cycle(run, period)
@@ -404,8 +409,7 @@ def orthosis_metrics(run: RunData) -> dict[str, float]:
     u = run.arrays["actuator_force"][:, motors]
     area = math.pi * p.cable_d_m**2 / 4.0
     peak = float(tension.max())
-    phase = _right_phase(run)
-    swing = (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+    swing = _in_swing(_right_phase(run))
     return {
         "cable_diameter_mm": p.cable_d_m * 1e3,
         "cable_stiffness_n_per_m": [
@@ -470,10 +474,10 @@ def metrics(run: RunData) -> dict[str, Any]:
     The device variants add (orthosis) or report instead (prosthesis) their own metrics;
     the ``free`` variant reports its standing (or, played back suspended, the table points,
     ranges and the knee force)."""
-    if run.config.variant == "free" and run.config.controller_name == "stand_pd":
+    if _is_free_stand(run.config):
         return free_stand_metrics(run)
     if run.config.variant == "prosthesis":
-        if run.config.controller_name == "thigh_servo":
+        if _is_prosthesis_swing(run.config):
             return prosthesis_metrics(run)
         return {
             "age_years": run.params.age_years,
@@ -508,16 +512,16 @@ def metrics(run: RunData) -> dict[str, Any]:
     else:
         why["ranges"] = "the run is shorter than one gait cycle"
     phase = _right_phase(run)
-    window = (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+    in_swing = _in_swing(phase).any()
     if run.config.variant == "free":
         # suspended playback (pelvis held still): the knee flexion joint carries the shank
-        if window.any():
-            out["knee_force"] = _force_stats(run, "L", window, joint=names.knee("r"))
+        if in_swing:
+            out["knee_force"] = _force_stats(run, "L", phase, joint=names.knee("r"))
         return out
-    if window.any():
-        out["knee_force"] = _force_stats(run, KNEE_JOINT, window)
-        out["knee_flexion_joint_force"] = _force_stats(run, "L", window)
-        out["i_joint_force"] = _force_stats(run, I_JOINT, window)
+    if in_swing:
+        out["knee_force"] = _force_stats(run, KNEE_JOINT, phase)
+        out["knee_flexion_joint_force"] = _force_stats(run, "L", phase)
+        out["i_joint_force"] = _force_stats(run, I_JOINT, phase)
         shank_foot = m.body_subtreemass[m.body(names.body(KNEE_JOINT)).id]
         out["knee_force"]["static_n"] = float(shank_foot * np.linalg.norm(m.opt.gravity))
     else:
@@ -799,7 +803,7 @@ def prosthesis_plots(run: RunData, out_dir: Path) -> None:
     t = run.time
     p = run.params
     pb = playback_of(TablePlaybackConfig(period_s=period_of(run.config.controller, p)), p)
-    target = np.degrees(np.array([pb(x)[0][:2] for x in t]))
+    target = np.degrees(pb.states(t)[0][:, :2])
     time_series_png(
         out_dir / "child_prosthesis.png",
         t,
@@ -885,9 +889,8 @@ def plots(run: RunData, out_dir: Path) -> None:
     ref = {}
     if p.age_years in KNEE_FORCE_PAPER_N:
         ref = {"[child] Figs. 17-18": KNEE_FORCE_PAPER_N[p.age_years]}
-    phase = _right_phase(run)
     shade = []
-    swing = (phase >= SWING_WINDOW[0]) & (phase < SWING_WINDOW[1])
+    swing = _in_swing(_right_phase(run))
     edges = np.flatnonzero(np.diff(np.concatenate([[0], swing.astype(int), [0]])))
     for a, b in zip(edges[::2], edges[1::2], strict=True):
         shade.append((float(t[a]), float(t[b - 1]), "right swing 60-100 %"))

@@ -25,6 +25,7 @@ joint. There is no ground contact: the support toe is pinned, the swing leg is f
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
 from biosim.common.segments import SegmentNames, SegmentSpec, add_variable_length_segment
 from biosim.core import spec_utils
@@ -140,3 +141,14 @@ def build(params: ExoParams, variant: str = "deformable") -> mujoco.MjSpec:
             f"exoskeleton.builder: control moment M{i} ([exo12] Eq. 39)",
         )
     return spec
+
+
+def hinge_qpos(model: mujoco.MjModel) -> np.ndarray:
+    """qpos addresses of hinges 1..12 in the paper's link order (the tree order, arms of body 2
+    after body 2, is not)."""
+    return np.array([model.joint(names.hinge(i)).qposadr[0] for i in range(1, 13)])
+
+
+def hinge_dofs(model: mujoco.MjModel) -> np.ndarray:
+    """dof addresses of hinges 1..12 in the paper's link order."""
+    return np.array([model.joint(names.hinge(i)).dofadr[0] for i in range(1, 13)])

@@ -24,7 +24,7 @@ import numpy as np
 from biosim.core.inverse import JointTrajectoryMotion
 from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.exoskeleton import names
-from biosim.systems.exoskeleton.builder import build
+from biosim.systems.exoskeleton.builder import build, hinge_dofs, hinge_qpos
 from biosim.systems.exoskeleton.params import ExoParams
 from biosim.systems.exoskeleton.reference import GridReference, StepReference
 
@@ -70,14 +70,8 @@ class RigidFeedforward:
         self.model = mujoco.MjModel.from_xml_string(spec.to_xml())
         self.data = mujoco.MjData(self.model)
         self.reference = reference
-        # Hinge i's qpos/dof addresses: the tree order (arms of body 2 after body 2) is not
-        # the paper's link order.
-        self._hinge_q = np.array(
-            [self.model.joint(names.hinge(i)).qposadr[0] for i in range(1, 13)]
-        )
-        self._hinge_dofs = np.array(
-            [self.model.joint(names.hinge(i)).dofadr[0] for i in range(1, 13)]
-        )
+        self._hinge_q = hinge_qpos(self.model)
+        self._hinge_dofs = hinge_dofs(self.model)
 
     def __call__(self, t: float) -> np.ndarray:
         """``(12,)`` hinge moments M_1..M_12 (N m) at reference time ``t``."""
@@ -99,8 +93,8 @@ class StepTracker:
         self.cfg = cfg
         self.reference = GridReference(StepReference(params, cfg.period_s), model.opt.timestep)
         self.feedforward = RigidFeedforward(params, self.reference) if cfg.feedforward else None
-        self._q = np.array([model.joint(names.hinge(i)).qposadr[0] for i in range(1, 13)])
-        self._v = np.array([model.joint(names.hinge(i)).dofadr[0] for i in range(1, 13)])
+        self._q = hinge_qpos(model)
+        self._v = hinge_dofs(model)
         self._act = np.array([model.actuator(names.motor(i)).id for i in range(1, 13)])
         self._limit = np.asarray(params.motor_limits_n_m)
 

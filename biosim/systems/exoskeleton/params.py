@@ -35,26 +35,9 @@ Offset = bounded(-360.0, 360.0)
 Length = Annotated[float, Strict(), Field(gt=0.05, le=1.0, allow_inf_nan=False)]
 Stiffness = Annotated[float, Strict(), Field(gt=1.0, le=1e9, allow_inf_nan=False)]
 Torque = Annotated[float, Strict(), Field(gt=0.0, le=5000.0, allow_inf_nan=False)]
-Twelve = tuple[
-    Length, Length, Length, Length, Length, Length, Length, Length, Length, Length, Length, Length
-]
-TwelveK = tuple[
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-    Stiffness,
-]
-TwelveM = tuple[
-    Torque, Torque, Torque, Torque, Torque, Torque, Torque, Torque, Torque, Torque, Torque, Torque
-]
+Twelve = tuple[(Length,) * 12]
+TwelveK = tuple[(Stiffness,) * 12]
+TwelveM = tuple[(Torque,) * 12]
 
 #: [exo12] Table 2: peak |dl| (m) and dl/l0 (%) of links 1-6, 8-11 (links 7, 12 not tabulated).
 TABLE2_DL_M = {1: 0.016, 2: 0.015, 3: 0.024, 4: 0.013, 5: 0.011, 6: 0.009,
@@ -178,10 +161,7 @@ class ExoInitialState:
 
     from_reference: Bool = True
     hanging: Bool = False
-    hinge_offsets_deg: tuple[
-        Offset, Offset, Offset, Offset, Offset, Offset,
-        Offset, Offset, Offset, Offset, Offset, Offset,
-    ] = (0.0,) * 12  # fmt: skip
+    hinge_offsets_deg: tuple[(Offset,) * 12] = (0.0,) * 12
     lengths: Literal["equilibrium", "rest"] = "equilibrium"
     length_change_m: bounded(-0.05, 0.05) = 0.0
     perturbation_scale: PerturbationScale = 0.0
@@ -201,8 +181,8 @@ def _children(i: int) -> list[int]:
 @functools.lru_cache(maxsize=64)
 def link_table(p: ExoParams) -> tuple[LinkData, ...]:
     """Mass, COM ratio, inertia, stiffness and damping of each link (see the module doc)."""
-    seg = scale_to_subject(load_table("deleva_male"), p.subject_height_m, p.subject_mass_kg)
     deleva = load_table("deleva_male")
+    seg = scale_to_subject(deleva, p.subject_height_m, p.subject_mass_kg)
     l0 = p.rest_lengths_m
 
     def rho(name: str) -> float:

@@ -16,7 +16,7 @@ from biosim.core.record import RunData
 from biosim.core.schema import CameraConfig, SimConfig
 from biosim.registry import ControllerEntry, SystemEntry
 from biosim.systems.exoskeleton import names
-from biosim.systems.exoskeleton.builder import VARIANTS, build
+from biosim.systems.exoskeleton.builder import VARIANTS, build, hinge_dofs, hinge_qpos
 from biosim.systems.exoskeleton.controllers import (
     PrescribedStepConfig,
     TrackingConfig,
@@ -44,14 +44,6 @@ RATE_FACTOR = 2.0
 STEP_S = 0.40
 
 
-def _hinge_q(model: mujoco.MjModel) -> np.ndarray:
-    return np.array([model.joint(names.hinge(i)).qposadr[0] for i in LINKS])
-
-
-def _hinge_v(model: mujoco.MjModel) -> np.ndarray:
-    return np.array([model.joint(names.hinge(i)).dofadr[0] for i in LINKS])
-
-
 def initialize(
     model: mujoco.MjModel,
     data: mujoco.MjData,
@@ -67,8 +59,8 @@ def initialize(
         q, qd, qdd = StepReference(params).evaluate(0.0)
     elif initial.hanging:
         q[0] = -math.pi / 2
-    data.qpos[_hinge_q(model)] = q + np.radians(initial.hinge_offsets_deg)
-    data.qvel[_hinge_v(model)] = qd
+    data.qpos[hinge_qpos(model)] = q + np.radians(initial.hinge_offsets_deg)
+    data.qvel[hinge_dofs(model)] = qd
     if variant != "deformable":
         return
     dl = np.full(12, initial.length_change_m)
@@ -106,7 +98,7 @@ def length_forces(
     d.qvel[end_v] = 0.0
     d.qvel[com_v] = 0.0
     d.qacc[:] = 0.0
-    d.qacc[_hinge_v(model)] = hinge_qacc
+    d.qacc[hinge_dofs(model)] = hinge_qacc
     mujoco.mj_inverse(model, d)
     return d.qfrc_inverse[end_v] + n * d.qfrc_inverse[com_v]
 
@@ -141,7 +133,7 @@ def equilibrium_lengths(
 
 def signals(model: mujoco.MjModel, params: ExoParams, variant: str) -> dict[str, Any]:
     """Absolute angles, link lengths and rates, the hip and the mechanism's energy."""
-    hq, hv = _hinge_q(model), _hinge_v(model)
+    hq, hv = hinge_qpos(model), hinge_dofs(model)
     l0 = np.asarray(params.rest_lengths_m)
     if variant == "deformable":
         sq = np.array([model.joint(names.length_slide(i)).qposadr[0] for i in LINKS])

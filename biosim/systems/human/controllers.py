@@ -274,7 +274,6 @@ class LqrStand:
         self.q0 = q0
         nv = model.nv
         self.gain = standing_lqr_gain(model, q0, self.ctrl0, cfg)
-        self._dq = np.zeros(nv)
         self._x = np.zeros(2 * nv)
         self._offset = np.zeros(nv)  # initial pose - equilibrium, faded out over settle_s
         mujoco.mj_differentiatePos(model, self._offset, 1.0, q0, data.qpos)
@@ -282,8 +281,7 @@ class LqrStand:
         self._t0 = float(data.time)
 
     def __call__(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        mujoco.mj_differentiatePos(model, self._dq, 1.0, self.q0, data.qpos)
-        self._x[: model.nv] = self._dq
+        mujoco.mj_differentiatePos(model, self._x[: model.nv], 1.0, self.q0, data.qpos)
         self._x[model.nv :] = data.qvel
         c = self.cfg
         if c.push_impulse_n_s:

@@ -292,6 +292,7 @@ class Squat:
         self._moment = np.zeros((model.nu, model.nv))
         self._feet = [model.body(names.body("foot", s)).id for s in names.SIDES]
         self._jac = np.zeros((6, model.nv))
+        self._jt = np.zeros((model.nv, 6 * len(self._feet)))  # both feet's Jacobians^T
         # Each actuator on one hinge with a scalar gear (the orthosis motors and the servos):
         # the actuator solution is then the joint's force over the gear.
         one_joint = (model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT).all() and np.all(
@@ -321,7 +322,7 @@ class Squat:
         d.qacc[:] = 0.0
         mujoco.mj_inverse(f, d)
         h -= d.qfrc_inverse
-        jt = np.zeros((model.nv, 6 * len(self._feet)))
+        jt = self._jt  # every column rewritten below
         for i, b in enumerate(self._feet):
             mujoco.mj_jacBodyCom(f, d, self._jac[:3], self._jac[3:], b)
             jt[:, 6 * i : 6 * i + 6] = self._jac.T

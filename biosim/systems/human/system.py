@@ -21,7 +21,9 @@ from biosim.systems.human import names, opensim, squat, walking
 from biosim.systems.human.balance import (
     FALL_HEIGHT_FRACTION,
     no_fall_check,
+    non_foot_ground_force_max_n,
     only_feet_touch_check,
+    pelvis_height_min_over_standing,
     zmp_inside_check,
 )
 from biosim.systems.human.builder import VARIANTS, build, contact_groups
@@ -112,13 +114,13 @@ def _orthosis_stats(run: RunData, torque: np.ndarray) -> dict[str, Any]:
     return out
 
 
-def _zmp_margin(run: RunData, mask: np.ndarray) -> float:
+def _zmp_margin(run: RunData) -> float:
     """Smallest distance (m) of the ZMP inside the convex hull of both soles' corners
-    (negative: outside), over the samples in ``mask`` with ground contact."""
+    (negative: outside), over the samples with ground contact."""
     zmp = run.signal("zmp_m")
     corners = run.signal("sole_corners_xy_m")
     worst = np.inf
-    for i in np.flatnonzero(mask):
+    for i in range(len(zmp)):
         if not np.all(np.isfinite(zmp[i, :2])):
             continue
         hull = ConvexHull(corners[i].reshape(-1, 2))
@@ -133,8 +135,7 @@ def _stand_metrics(run: RunData) -> dict[str, Any]:
     fz = sum(run.signal(f"grf_{names.foot_group(s)}_n")[:, 2] for s in names.SIDES)
     last = t >= t[-1] - STAND_WINDOW_S + 1e-12
     z = run.signal("pelvis_pos_m")[:, 2]
-    other = [names.BODY_GROUP] + [names.hand_group(s) for s in names.SIDES]
-    fall_force = max(float(np.abs(run.signal(f"grf_normal_{g}_n")).max()) for g in other)
+    fall_force = non_foot_ground_force_max_n(run)
     out: dict[str, Any] = {
         "duration_s": float(t[-1] - t[0]),
         "body_weight_n": w,
@@ -146,8 +147,8 @@ def _stand_metrics(run: RunData) -> dict[str, Any]:
         ),
         "pelvis_height_max_deviation_m": float(np.abs(z - z[0]).max()),
         "pelvis_height_last_s_max_deviation_m": float(np.abs(z[last] - z[0]).max()),
-        "pelvis_height_min_over_standing": float(z.min() / run.params.standing_pelvis_height_m),
-        "zmp_support_margin_min_m": _zmp_margin(run, np.ones(len(t), dtype=bool)),
+        "pelvis_height_min_over_standing": pelvis_height_min_over_standing(run),
+        "zmp_support_margin_min_m": _zmp_margin(run),
         "non_foot_ground_force_max_n": fall_force,
         "balance_kept": bool(
             z.min() >= FALL_HEIGHT_FRACTION * run.params.standing_pelvis_height_m
@@ -196,16 +197,12 @@ def _walk_metrics(run: RunData) -> dict[str, Any]:
 def _squat_metrics(run: RunData) -> dict[str, Any]:
     """Squat: the estimator and balance metrics of :func:`squat.squat_metrics`, plus the
     standing balance measures (ZMP margin, non-foot contact, pelvis) and the orthosis."""
-    z = run.signal("pelvis_pos_m")[:, 2]
-    other = [names.BODY_GROUP] + [names.hand_group(s) for s in names.SIDES]
     return squat.squat_metrics(run) | {
         "duration_s": float(run.time[-1] - run.time[0]),
         "body_weight_n": _weight(run),
-        "zmp_support_margin_min_m": _zmp_margin(run, np.ones(len(run.time), dtype=bool)),
-        "non_foot_ground_force_max_n": max(
-            float(np.abs(run.signal(f"grf_normal_{g}_n")).max()) for g in other
-        ),
-        "pelvis_height_min_over_standing": float(z.min() / run.params.standing_pelvis_height_m),
+        "zmp_support_margin_min_m": _zmp_margin(run),
+        "non_foot_ground_force_max_n": non_foot_ground_force_max_n(run),
+        "pelvis_height_min_over_standing": pelvis_height_min_over_standing(run),
         "orthosis": _orthosis_stats(run, run.arrays["actuator_force"]),
     }
 
@@ -255,6 +252,29 @@ def _is_walk(cfg: Any) -> bool:
     return cfg.controller_name == "gait_playback"
 
 
+def _pelvis_band_check(
+    name: str, source: str, applies: Any, kind: str = "gate", last_s: bool = False
+) -> PaperCheck:
+    """The pelvis height within :data:`PELVIS_BAND_M` of its initial height, over the run or
+    (``last_s``) over the last :data:`STAND_WINDOW_S`."""
+    return PaperCheck(
+        name=name,
+        source=source,
+        description="max |pelvis height - initial| over the "
+        + ("last second" if last_s else "run"),
+        unit="m",
+        paper_value=0.0,
+        tolerance=PELVIS_BAND_M,
+        tolerance_kind="abs",
+        comparison="at_most",
+        kind=kind,
+        metric="pelvis_height_last_s_max_deviation_m"
+        if last_s
+        else "pelvis_height_max_deviation_m",
+        applies=applies,
+    )
+
+
 PAPER_CHECKS = (
     PaperCheck(
         name="feet_carry_the_weight",
@@ -267,43 +287,23 @@ PAPER_CHECKS = (
         applies=_is_stand,
     ),
     zmp_inside_check("zmp_inside_support", _is_stand),
-    PaperCheck(
-        name="pelvis_height_kept",
-        source="(choice) quiet standing: pelvis height within 2 cm",
-        description="max |pelvis height - initial| over the run",
-        unit="m",
-        paper_value=0.0,
-        tolerance=PELVIS_BAND_M,
-        tolerance_kind="abs",
-        comparison="at_most",
-        metric="pelvis_height_max_deviation_m",
-        applies=_is_quiet,
+    _pelvis_band_check(
+        "pelvis_height_kept",
+        "(choice) quiet standing: pelvis height within 2 cm",
+        _is_quiet,
     ),
-    PaperCheck(
-        name="push_dip",
-        source="(choice) how far the hip strategy lowers the pelvis while it absorbs a push",
-        description="max |pelvis height - initial| over the run",
-        unit="m",
-        paper_value=0.0,
-        tolerance=PELVIS_BAND_M,
-        tolerance_kind="abs",
-        comparison="at_most",
+    _pelvis_band_check(
+        "push_dip",
+        "(choice) how far the hip strategy lowers the pelvis while it absorbs a push",
+        _is_push,
         kind="report",
-        metric="pelvis_height_max_deviation_m",
-        applies=_is_push,
     ),
     no_fall_check("no_fall_during_push", _is_push),
-    PaperCheck(
-        name="pelvis_recovered",
-        source="(choice) recovered: the pelvis back within 2 cm of its height over the last second",
-        description="max |pelvis height - initial| over the last second",
-        unit="m",
-        paper_value=0.0,
-        tolerance=PELVIS_BAND_M,
-        tolerance_kind="abs",
-        comparison="at_most",
-        metric="pelvis_height_last_s_max_deviation_m",
-        applies=_is_push,
+    _pelvis_band_check(
+        "pelvis_recovered",
+        "(choice) recovered: the pelvis back within 2 cm of its height over the last second",
+        _is_push,
+        last_s=True,
     ),
     only_feet_touch_check("only_feet_touch", _is_stand),
     PaperCheck(

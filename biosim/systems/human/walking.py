@@ -44,10 +44,9 @@ measured foot contact.
   ``v_target T / (exp(omega T) - 1)`` (+ ``cp_back_m``; it replaces the speed feedback
   ``placement_gain_s``); with ``swing_ik`` the swing hip and knee follow a two-link inverse
   kinematics of an ankle path to that point (a lift of ``swing_height_m``) instead of the
-  [perry] curves, so the foot does not overshoot the placement in mid-swing. (d) Optional
-  double support after each touchdown (``ds_max_s``): the weight shift repeated over the new
-  stance foot before the next lift-off. ``touchdown_ahead`` false lets a swing end with the
-  foot behind the stance foot (a backward catch step).
+  [perry] curves, so the foot does not overshoot the placement in mid-swing.
+  ``touchdown_ahead`` false lets a swing end with the foot behind the stance foot (a
+  backward catch step).
 * **Upper body (20 servos).** PD to the standing posture (``lqr_stand``'s: elbows 10 deg),
   the lumbar extension to ``trunk_lean_deg`` forward while walking.
 * **Body-weight-support harness** (``params.walk_aids``). One vertical force motor on the
@@ -81,8 +80,11 @@ from biosim.core.schema import Bool, bounded, params_dataclass
 from biosim.systems.human import names
 from biosim.systems.human.balance import (
     FALL_HEIGHT_FRACTION,
+    NON_FOOT_GROUPS,
     no_fall_check,
+    non_foot_ground_force_max_n,
     only_feet_touch_check,
+    pelvis_height_min_over_standing,
 )
 from biosim.systems.human.builder import WALK_AID_DOFS, contact_groups
 from biosim.systems.human.controllers import gait_table, upright_qpos
@@ -169,8 +171,6 @@ class AssistedWalkConfig:
             ``swing_ik`` the ankle path reaches the placement at this phase.
         step_length_min_m, step_length_max_m: limits of the sagittal step (from the stance
             ankle; negative: a step behind it).
-        ds_max_s: longest double support after a touchdown, waiting for the weight shift
-            over the new stance foot (0: the next swing starts at the touchdown).
         cp_back_m: extra distance of the sagittal placement behind the capture point.
         touchdown_ahead: a touchdown needs the swing ankle ahead of the stance ankle.
         cp_pivot: pivot of the capture-point prediction, the stance ``"ankle"`` or the
@@ -239,7 +239,6 @@ class AssistedWalkConfig:
     clearance_end_phase: bounded(0.1, 1.0) = 1.0
     step_length_min_m: bounded(-0.5, 0.5) = 0.05
     step_length_max_m: bounded(0.0, 1.0) = 0.5
-    ds_max_s: bounded(0.0, 3.0) = 0.0
     cp_pivot: Literal["ankle", "zmp"] = "ankle"
     swing_ik: Bool = False
     swing_height_m: bounded(0.0, 0.3) = 0.1
@@ -276,6 +275,9 @@ class AssistedWalk:
         self._ankle = [model.body(names.body("foot", s)).id for s in names.SIDES]
         self._act = {model.actuator(i).name: i for i in range(model.nu)}
         self.has_aids = names.HARNESS in self._act
+        # harness, stabiliser y, roll, pitch, yaw actuators (walk aids only)
+        aids = (names.HARNESS, *(names.stabiliser(a) for a in ("y", "roll", "pitch", "yaw")))
+        self._aid_acts = tuple(self._act[n] for n in aids) if self.has_aids else ()
         self.mass_kg = float(model.body_subtreemass[1])
         self.harness_n = cfg.bws_fraction * self.mass_kg * float(np.linalg.norm(model.opt.gravity))
         # hip -> ankle length of the straight leg (thigh + shank)
@@ -324,15 +326,13 @@ class AssistedWalk:
         """Standing reference (the ``lqr_stand`` posture); the first stance leg chosen."""
         self.q_stand = upright_qpos(model, self.params.standing_pelvis_height_m, 0.0, 5.0, 10.0)
         self._y0 = float(data.qpos[1])
-        self._yaw0 = float(_pelvis_angles(data.qpos[3:7])[2])
+        # stabiliser roll, pitch, yaw targets: level, the initial heading
+        self._rot_target = np.array([0.0, 0.0, float(_pelvis_angles(data.qpos[3:7])[2])])
         self._t0 = float(data.time)
         self._t_prev = float(data.time)
         self._v = float(data.qvel[0])
         self.walking = False
-        self.ds = False
-        self._t_ds = 0.0
         self.stance = 1 - names.SIDES.index(self.cfg.first_swing)
-        self.touchdowns = 0
         if self._lateral:
             mujoco.mj_comPos(model, data)
             self._ycom0 = float(data.subtree_com[1, 1])
@@ -368,20 +368,8 @@ class AssistedWalk:
         self.sigma = min(max(self.sigma, (t - self._t_sw) / c.swing_s), 1.0)
         x_sw, x_st = data.xpos[self._ankle[swing], 0], data.xpos[self._ankle[self.stance], 0]
         ahead = not c.touchdown_ahead or x_sw > x_st
-        if self.ds:
-            # double support: the next swing waits for the weight shift over the new
-            # stance foot (at most ds_max_s)
-            if t - self._t_ds < c.ds_max_s and not self._shifted(data):
-                return
-            self.ds = False
-            self._switch(data, self.stance)
-            return
         if (self._lifted and ahead and self.sigma >= c.touchdown_phase
                 and fn[swing] > c.touchdown_n):  # fmt: skip
-            self.touchdowns += 1
-            if c.ds_max_s > 0.0 and c.shift_kp_per_s2 > 0.0:
-                self.stance, self.ds, self._t_ds = swing, True, t
-                return
             self._switch(data, swing)
 
     def _shifted(self, data: mujoco.MjData) -> bool:
@@ -507,7 +495,7 @@ class AssistedWalk:
         om = data.qvel[3:6]
         for k, (ha, hq, hd, ka, kq, kd) in enumerate(self._leg):
             qh, vh, qk, vk = data.qpos[hq], data.qvel[hd], data.qpos[kq], data.qvel[kd]
-            swing = self.walking and not self.ds and k != self.stance
+            swing = self.walking and k != self.stance
             if self.walking and not swing:
                 push = c.push_n_m + c.push_gain_n_m_s_per_m * (self.target_speed(t) - self._v)
                 th = -min(max(push, -c.push_max_n_m), c.push_max_n_m)
@@ -532,7 +520,7 @@ class AssistedWalk:
             # hip flexion torque tilts the pelvis forward (+pitch): extend against it
             th -= share[k] * (c.pelvis_kp_n_m_per_rad * ang[1] + c.pelvis_kd_n_m_s_per_rad * om[1])
             u[ha], u[ka] = th, tk
-        if self.walking and not self.ds:
+        if self.walking:
             # the stance hip takes the swing hip's reaction torque on the pelvis
             st, sw = self._leg[self.stance][0], self._leg[1 - self.stance][0]
             load = min(fn[self.stance] / c.stance_load_n, 1.0)
@@ -540,25 +528,23 @@ class AssistedWalk:
         for act, qa, da, kp, kd, lean in self._pd:
             ref = self.q_stand[qa] + (lean if self.walking else 0.0)
             u[act] = kp * (ref - data.qpos[qa]) - kd * data.qvel[da]
-        for k, s in enumerate(names.SIDES):
-            # stance hip adduction holds the pelvis roll; its torque on the pelvis about +x
-            # is -tau on the right (axis ~ +x) and +tau on the left (axis ~ -x)
-            j = names.sided("hip_adduction", s)
-            sign = 1.0 if s == "r" else -1.0
-            corr = c.pelvis_kp_n_m_per_rad * ang[0] + c.pelvis_kd_n_m_s_per_rad * om[0]
-            u[self._act[names.motor(j)]] += sign * share[k] * corr
+        # stance hip adduction holds the pelvis roll; its torque on the pelvis about +x is
+        # -tau on the right (axis ~ +x) and +tau on the left (axis ~ -x): sign self._sgn
+        corr = c.pelvis_kp_n_m_per_rad * ang[0] + c.pelvis_kd_n_m_s_per_rad * om[0]
+        for k, (act, _dof) in enumerate(self._add):
+            u[act] += self._sgn[k] * share[k] * corr
         if self._lateral:
             self._frontal_balance(model, data, u)
         if self.has_aids:
-            u[self._act[names.HARNESS]] = self.harness_n
-            u[self._act[names.stabiliser("y")]] = (
+            harness, lateral, *rot = self._aid_acts
+            u[harness] = self.harness_n
+            u[lateral] = (
                 -c.stab_lateral_kp_n_per_m * (data.qpos[1] - self._y0)
                 - c.stab_lateral_kd_n_s_per_m * data.qvel[1]
             )
-            target = np.array([0.0, 0.0, self._yaw0])
-            for i, axis in enumerate(("roll", "pitch", "yaw")):
-                u[self._act[names.stabiliser(axis)]] = (
-                    -c.stab_rot_kp_n_m_per_rad * (ang[i] - target[i])
+            for i, act in enumerate(rot):  # roll, pitch, yaw
+                u[act] = (
+                    -c.stab_rot_kp_n_m_per_rad * (ang[i] - self._rot_target[i])
                     - c.stab_rot_kd_n_m_s_per_rad * om[i]
                 )
         return np.clip(u, self._lim[:, 0], self._lim[:, 1])
@@ -587,17 +573,14 @@ class AssistedWalk:
         y, vy = self._ycom, self._vycom
         ankle_y = data.xpos[self._ankle, 1]
         L = self._leg_len
-        if not self.walking or self.ds:
+        if not self.walking:
             if c.shift_kp_per_s2 <= 0.0:
                 return
-            st = self.stance
-            goal = float(ankle_y[st])
-            if self.ds:  # double support: the COM straight to the new stance ankle
-                y_d, tilt = goal, 0.0
-            else:  # standing: a ramp, both legs tilt by the shift (the pelvis stays level)
-                x = (float(data.time) - self._t0) / c.shift_s if c.shift_s > 0 else 1.0
-                y_d = self._ycom0 + (goal - self._ycom0) * _smoothstep(x)
-                tilt = c.frontal_kp_n_m_per_rad * (y_d - self._ycom0) / L
+            goal = float(ankle_y[self.stance])
+            # a ramp, both legs tilt by the shift (the pelvis stays level)
+            x = (float(data.time) - self._t0) / c.shift_s if c.shift_s > 0 else 1.0
+            y_d = self._ycom0 + (goal - self._ycom0) * _smoothstep(x)
+            tilt = c.frontal_kp_n_m_per_rad * (y_d - self._ycom0) / L
             force = self.mass_kg * (c.shift_kp_per_s2 * (y_d - y) - c.shift_kd_per_s * vy)
             for k, (act, _dof) in enumerate(self._add):
                 u[act] -= self._sgn[k] * (tilt + 0.5 * force * L)
@@ -655,7 +638,7 @@ def fall_time(run: RunData) -> float:
     non-foot segment touches the ground; inf when balance is kept."""
     z = run.signal("pelvis_pos_m")[:, 2]
     bad = z < FALL_HEIGHT_FRACTION * run.params.standing_pelvis_height_m
-    for g in (names.BODY_GROUP, *(names.hand_group(s) for s in names.SIDES)):
+    for g in NON_FOOT_GROUPS:
         bad |= run.signal(f"grf_normal_{g}_n") > 0.0
     i = np.flatnonzero(bad)
     return float(run.time[i[0]]) if len(i) else math.inf
@@ -688,11 +671,9 @@ def walk_metrics(run: RunData) -> dict[str, Any]:
     end = min(t_fall, float(t[-1]))
     upto = t <= end
     x = run.signal("pelvis_pos_m")[:, 0]
-    z = run.signal("pelvis_pos_m")[:, 2]
     i_end = int(np.flatnonzero(upto)[-1])
     walk_t0 = steps[0][0] if steps else float(t[0])
     i0 = int(np.searchsorted(t, walk_t0))
-    other = [names.BODY_GROUP] + [names.hand_group(s) for s in names.SIDES]
     orth = {}
     for s in names.SIDES:
         for j in names.orthosis_joints(s):
@@ -733,10 +714,8 @@ def walk_metrics(run: RunData) -> dict[str, Any]:
             (x[i_end] - x[i0]) / max(t[i_end] - t[i0], 1e-9)
         ),
         "distance_m": float(x[i_end] - x[0]),
-        "pelvis_height_min_over_standing": float(z.min() / run.params.standing_pelvis_height_m),
-        "non_foot_ground_force_max_n": max(
-            float(np.abs(run.signal(f"grf_normal_{g}_n")).max()) for g in other
-        ),
+        "pelvis_height_min_over_standing": pelvis_height_min_over_standing(run),
+        "non_foot_ground_force_max_n": non_foot_ground_force_max_n(run),
         "peak_hip_torque_n_m_per_kg": peak["hip_flexion"],
         "peak_knee_torque_n_m_per_kg": peak["knee_angle"],
         "orthosis": orth,

@@ -240,7 +240,6 @@ class BoundingController:
             )
             for gn in (cfg.back, cfg.front)
         ]
-        self._swing_app = clip(sw.appendage)
         self._swing_gains = (
             sw.hip_kp_n_m_per_rad,
             sw.hip_kd_n_m_s_per_rad,
@@ -248,7 +247,7 @@ class BoundingController:
             sw.knee_kd_n_m_s_per_rad,
             sw.retract_c_angle_rad,
             sw.touchdown_c_angle_rad,
-            self._swing_app,
+            clip(sw.appendage),
         )
         self._leg_rows = list(
             zip(
@@ -265,29 +264,24 @@ class BoundingController:
                 strict=True,
             )
         )
-        self._r_sin_td = p.c_leg_radius_m * math.sin(sw.touchdown_c_angle_rad)
-        self._w0 = p.joint_no_load_speed_rad_per_s
-        self._ideal = p.motor_model == "ideal"
-        self._consistent = p.stiffness_law == "consistent"
-        self._hip_max = p.hip_torque_max_n_m
-        self._knee_max = p.knee_torque_max_n_m
+        consistent = p.stiffness_law == "consistent"
         self._const = (
             p.incline_rad,
             cfg.debounce_steps,
             cfg.lift_off_psi_rad,
             cfg.target_speed_m_per_s,
             cfg.speed_gain_s,
-            self._r_sin_td,
+            p.c_leg_radius_m * math.sin(sw.touchdown_c_angle_rad),
             p.link1_length_m,
             cfg.max_touchdown_angle_rad,
-            self._w0,
-            self._ideal,
-            self._consistent,
-            p.consistent_law_c if self._consistent else p.published_law_c,
+            p.joint_no_load_speed_rad_per_s,
+            p.motor_model == "ideal",
+            consistent,
+            p.consistent_law_c if consistent else p.published_law_c,
             p.published_law_psi0_rad,
             p.leg_stiffness_n_per_m,
-            self._hip_max,
-            self._knee_max,
+            p.hip_torque_max_n_m,
+            p.knee_torque_max_n_m,
         )
         # Telemetry: views of one buffer, written by one assignment per step.
         self._tel = np.zeros(2 + 3 * n + 4)

@@ -12,7 +12,11 @@ from scipy.optimize import minimize
 from biosim.systems.centipede import muscles, names
 from biosim.systems.centipede.builder import PAPER_TO_WORLD, build
 from biosim.systems.centipede.params import CentipedeParams
-from biosim.systems.centipede.tests.test_centipede_muscles import INSIDE_TOL_MM, _model_residual
+from biosim.systems.centipede.tests.test_centipede_muscles import (
+    APP_AC_TOL,
+    INSIDE_TOL_MM,
+    _model_residual,
+)
 
 P = CentipedeParams()
 INSIDE = CentipedeParams(muscle_placement="inside")
@@ -31,9 +35,8 @@ OPTIMUM_TOL_MM = 1e-5
 #: Rest vector r - q of the compiled tendon vs Appendix A (mm): float rounding only.
 VECTOR_TOL_MM = 1e-9
 #: Rest direction vs Appendix C: exact to Appendix A (1e-9), Appendix A to C is printed to
-#: 6 digits (2e-6, test_centipede_muscles.APP_AC_TOL).
+#: 6 digits (APP_AC_TOL of test_centipede_muscles, 2e-6).
 DIRECTION_TOL = 1e-9
-APP_AC_TOL = 2e-6
 #: Fitting muscles whose inside placements all have the other lever-arm sign than ``lever``
 #: (then the largest lever arm of that sign is taken).
 FLIPPED = {"co.fe_E"}
