@@ -121,7 +121,9 @@ SUSPEND_LIFT_M = 0.15
 
 
 # --- Devices ------------------------------------------------------------------------------
-#: Central-difference step (s) of the spool trajectory's rates in the orthosis playback.
+#: Central-difference step (s) of the spool trajectory's rates in the orthosis playback
+#: (choice: 0.1 ms, within the 0.25 ms sample spacing, so a stencil fits between two phase
+#: times, and far above the round-off of second differences of the spool position).
 SPOOL_FD_STEP_S = 1e-4
 
 
@@ -217,7 +219,8 @@ class OrthosisSolve:
         return tension, self.l0 + tension / self.k - length, tau
 
 
-#: A sample within this time (s) of a phase time counts as on it (the rates of both sides).
+#: A sample within this time (s) of a phase time counts as on it (the rates of both sides;
+#: choice: sample times that hit a phase time do so up to floating-point rounding).
 ON_PHASE_TIME_S = 1e-9
 
 

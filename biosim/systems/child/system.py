@@ -59,6 +59,17 @@ FREE_SPLIT_TOL = 0.05
 FREE_PELVIS_RANGE_M = 1e-3
 
 
+#: Report tolerances (choices). Forces read from the paper's figures, for segment masses the
+#: paper does not publish: +-35 %. The amputee's amplitude (one subject) and the healthy knee
+#: range it is set against: +-15 %. Ratios of two such readings (7 y / 4 y): +-0.4 absolute.
+FIGURE_FORCE_TOLERANCE = 0.35
+AMPLITUDE_TOLERANCE = 0.15
+RATIO_TOLERANCE = 0.4
+#: The extension stop is a soft joint limit (solref 0.5 ms): the knee may press this far
+#: (deg) past it at impact.
+EXTENSION_STOP_ALLOWANCE_DEG = 0.5
+
+
 def initialize(
     model: mujoco.MjModel,
     data: mujoco.MjData,
@@ -582,7 +593,7 @@ def _force_check(name: str, key: str, what: str) -> PaperCheck:
         source="[child] Figs. 17-18 (knee connection force in swing)",
         description=f"peak |F| of the {what} in 60-100 % of the right leg's cycle",
         unit="N",
-        tolerance=0.35,
+        tolerance=FIGURE_FORCE_TOLERANCE,
         kind="report",
         metric=key,
         expected=lambda run: KNEE_FORCE_PAPER_N[run.params.age_years],
@@ -597,7 +608,7 @@ PROSTHESIS_CHECKS = (
         description="knee flexion max - min over the run's last cycle, passive cam knee",
         unit="deg",
         paper_value=AMPLITUDE_PAPER_DEG,
-        tolerance=0.15,
+        tolerance=AMPLITUDE_TOLERANCE,
         kind="report",
         metric="knee_amplitude_deg",
         applies=_is_prosthesis_swing,
@@ -607,7 +618,7 @@ PROSTHESIS_CHECKS = (
         source="[child] Table I (healthy knee range, max - min of the 8 phases, derived)",
         description="prosthetic knee amplitude (last cycle) vs the healthy children's range",
         unit="deg",
-        tolerance=0.15,
+        tolerance=AMPLITUDE_TOLERANCE,
         kind="report",
         metric="knee_amplitude_deg",
         expected=lambda run: table_range_deg(run.params.age_years)["knee"],
@@ -630,7 +641,7 @@ PROSTHESIS_CHECKS = (
         source="derived (the knee's extension stop, joint range lower end)",
         description="lowest knee angle over the run vs the stop (0.5 deg allowed)",
         unit="deg",
-        tolerance=0.5,
+        tolerance=EXTENSION_STOP_ALLOWANCE_DEG,
         tolerance_kind="abs",
         comparison="at_least",
         metric="knee_min_run_deg",
@@ -694,7 +705,7 @@ DEVICE_CHECKS = (
         source="[child] Sec. V, Figs. 22-23 (peak cable force, MSC Adams)",
         description="peak cable tension over the run (k max(L - L0, 0), both cables)",
         unit="N",
-        tolerance=0.35,
+        tolerance=FIGURE_FORCE_TOLERANCE,
         kind="report",
         metric="orthosis.cable_peak_n",
         expected=lambda run: CABLE_PEAK_PAPER_N[run.params.age_years],
@@ -771,7 +782,7 @@ COMPARISON_CHECKS = (
         description="peak swing-knee |F| of the 7-year run / the 4-year run",
         unit="-",
         paper_value=KNEE_FORCE_PAPER_N[7] / KNEE_FORCE_PAPER_N[4],
-        tolerance=0.4,
+        tolerance=RATIO_TOLERANCE,
         tolerance_kind="abs",
         kind="report",
         measure=lambda a, b: (
@@ -785,7 +796,7 @@ COMPARISON_CHECKS = (
         description="peak cable tension of the 7-year orthosis run / the 4-year run",
         unit="-",
         paper_value=CABLE_PEAK_PAPER_N[7] / CABLE_PEAK_PAPER_N[4],
-        tolerance=0.4,
+        tolerance=RATIO_TOLERANCE,
         tolerance_kind="abs",
         kind="report",
         measure=lambda a, b: (

@@ -140,22 +140,28 @@ class HumanParams:
             measured from the top; y = 0.085).
         lumbar_above_pelvis_com_m: lumbar joint above the pelvis COM (choice: 0.0886).
         shoulder_offset_x_m, shoulder_offset_y_m, shoulder_offset_z_m: shoulder centre from
-            the thorax-abdomen COM (P_*A of Table 1's arms; choice).
+            the thorax-abdomen COM (P_*A of Table 1's arms; choice: 0.17 m is half a 1.70 m
+            adult's shoulder width, 0.09 m puts the shoulders near the top of the segment).
         skull_com_above_neck_m: head COM above the neck joint (choice: Table 2's 0.1847 is
             implausible, README "The paper's errors").
         d6_m: ankle -> MTP along the subtalar/foot axis (Table 1's d6, choice).
         toe_length_m: MTP -> toe tip (Table 1's leg L7, choice).
         gamma_deg: foot inclination (Table 1's gamma, choice).
         beta_deg: frontal knee angle (Table 1's beta, choice 0: straight legs).
-        mtp_height_m: MTP joint centre above the sole (choice).
-        foot_width_m: width of the sole boxes (choice).
+        mtp_height_m: MTP joint centre above the sole (choice: 0.025 m of forefoot and
+            sole below the joint; with d6 and gamma it puts the ankle 0.076 m high).
+        foot_width_m: width of the sole boxes (choice: 0.09 m, a shod adult forefoot).
         toe_mass_fraction: share of Table 2's foot row on the toes body (choice 0.15).
-        friction: foot-floor sliding friction coefficient (choice).
+        friction: foot-floor sliding friction coefficient (choice: 1.0, a rubber sole on a
+            dry floor; high enough that no scenario here is limited by slip).
         afo_ankle_n_m_per_rad, afo_subtalar_n_m_per_rad, afo_mtp_n_m_per_rad: AFO spring
             stiffness, rest at 0 (choice, README "Orthosis").
-        afo_damping_n_m_s_per_rad: AFO damping at the three joints (choice).
+        afo_damping_n_m_s_per_rad: AFO damping at the three joints (choice: 1, the same as
+            the other hinges' tissue damping: the AFO is spring-loaded, not damped).
         joint_damping_n_m_s_per_rad: passive damping of every other hinge (tissue, choice).
-        hip_torque_limit_n_m, knee_torque_limit_n_m: orthosis motor limits (choice).
+        hip_torque_limit_n_m, knee_torque_limit_n_m: orthosis motor limits (choice: 150 and
+            120 N m, about 2.4 and 1.9 N m/kg for 63 kg, above the moments standing, the push
+            and the squat need; the walks reach them, README "Assisted walking").
         lumbar_torque_limit_n_m, neck_torque_limit_n_m, shoulder_torque_limit_n_m,
         elbow_torque_limit_n_m, forearm_torque_limit_n_m, wrist_torque_limit_n_m:
             upper-body servo limits (the user's voluntary upper body; choice).
@@ -168,8 +174,10 @@ class HumanParams:
             pitch and yaw torque motors, ``stabiliser_*``); off: the model is unchanged.
         harness_force_limit_n: force limit of the harness motor (choice: 400 N, about 65 %
             of body weight).
-        stabiliser_force_limit_n: lateral stabiliser force limit (choice).
-        stabiliser_torque_limit_n_m: roll/pitch/yaw stabiliser torque limit (choice).
+        stabiliser_force_limit_n: lateral stabiliser force limit (choice: 150 N, a quarter
+            of body weight, what arms on a walker frame can push sideways).
+        stabiliser_torque_limit_n_m: roll/pitch/yaw stabiliser torque limit (choice: 80 N m,
+            about that force on the half-metre lever of a walker's hand grips).
     """
 
     hip_offset_x_m: bounded(-0.2, 0.2) = 0.0

@@ -87,8 +87,10 @@ class QuadrupedParams:
             (the torque source of earlier versions, kept for before/after comparisons).
         motor_gear_ratio: N of the hip and knee actuators [C: a quasi-direct-drive actuator,
             a large-gap-diameter BLDC with one planetary stage; the MIT Mini Cheetah's
-            actuator uses 6:1]. The joint torque limits above are its stall torques, so the
-            rotor stalls at limit / N (10 N m hip, 12.5 N m knee).
+            actuator uses 6:1, for a 9 kg robot: 8:1 because this robot is 23 kg and needs
+            80-100 N m at the joint from a rotor of the same class]. The joint torque limits
+            above are its stall torques, so the rotor stalls at limit / N (10 N m hip,
+            12.5 N m knee).
         motor_no_load_speed_rad_per_s: rotor no-load speed at the bus voltage [C: 320 rad/s,
             ~3060 rpm], i.e. 320 / N = 40 rad/s at the joint: the order of the ~40 rad/s
             output speed of Mini-Cheetah-class QDD actuators. Peak motoring power of the line
